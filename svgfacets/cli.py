@@ -1,0 +1,95 @@
+"""The ``svgfacets`` command: render a scene, or regenerate the gallery."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from . import __version__
+from .render import Stats, render
+from .scene import load_scene, seed_scene
+from .validate import SceneError
+from .writer import OutputError, check_output
+
+GALLERY = Path(__file__).parent / "gallery"
+
+
+def parser() -> argparse.ArgumentParser:
+    top = argparse.ArgumentParser(
+        prog="svgfacets",
+        description="Shaded 3D facet scenes as SVG (PNG/PDF through cairosvg).",
+    )
+    top.add_argument("--version", action="version", version=f"svgfacets {__version__}")
+    commands = top.add_subparsers(dest="command", metavar="COMMAND")
+    run = commands.add_parser("render", help="render a TOML scene (default: the seed's figure)",
+                              description="Render SCENE.toml (default: the seed's sphere, ground "
+                                          "and shadow) to SVG, PNG or PDF, chosen by extension.")
+    run.add_argument("scene", nargs="?", help="a TOML scene file (omit for the seed's figure)")
+    run.add_argument("-o", "--output", default="-", help="output .svg, .png or .pdf (default: SVG on stdout)")
+    run.add_argument("--scale", type=float, default=1.0, help="PNG pixels per SVG px (default 1)")
+    run.add_argument("-v", "--verbose", action="store_true", help="print what the render did")
+    run.add_argument("--debug", action="store_true", help="show tracebacks")
+    gallery = commands.add_parser("gallery", help="regenerate every gallery figure",
+                                  description="Render every gallery scene to SVG and a PNG preview.")
+    gallery.add_argument("-o", "--output", default="gallery", help="output directory (default: gallery)")
+    gallery.add_argument("--debug", action="store_true", help="show tracebacks")
+    return top
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    if args.command is None:
+        parser().print_help()
+        return 2
+    try:
+        if args.command == "render":
+            return render_command(args)
+        return gallery_command(args)
+    except (SceneError, OutputError) as error:
+        if args.debug:
+            traceback.print_exc()
+        print(f"svgfacets: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("svgfacets: interrupted; no file written", file=sys.stderr)
+        return 130
+
+
+def render_command(args) -> int:
+    if args.scale <= 0 or args.scale != args.scale:
+        raise OutputError(f"--scale: must be a positive number, got {args.scale}")
+    to_stdout = args.output == "-"
+    if not to_stdout:
+        check_output(args.output)
+    scene = load_scene(args.scene) if args.scene else seed_scene()
+    stats = Stats()
+    started = time.perf_counter()
+    text = render(scene, None if to_stdout else args.output, stats=stats, scale=args.scale)
+    if to_stdout:
+        sys.stdout.write(text)
+    if args.verbose:
+        print(f"svgfacets: {stats.facets} facets, {stats.dropped} zero-area dropped, "
+              f"{stats.culled} culled, {stats.drawn} drawn in {stats.paths} paths; "
+              f"order: {stats.order}; {len(text.encode()):,} bytes of SVG; "
+              f"{time.perf_counter() - started:.3f} s", file=sys.stderr)
+    return 0
+
+
+def gallery_command(args) -> int:
+    folder = Path(args.output)
+    folder.mkdir(parents=True, exist_ok=True)
+    scenes = sorted(GALLERY.glob("*.toml"))
+    if not scenes:
+        raise OutputError(f"{GALLERY}: no gallery scenes found (is the package installed whole?)")
+    for number, path in enumerate(scenes, 1):
+        started = time.perf_counter()
+        print(f"[{number}/{len(scenes)}] {path.stem} ...", end="", file=sys.stderr, flush=True)
+        scene = load_scene(path)
+        text = render(scene, folder / f"{path.stem}.svg")
+        from .writer import write_output
+        write_output(text, folder / f"{path.stem}.png")
+        print(f" {len(text.encode()):,} bytes, {time.perf_counter() - started:.2f} s", file=sys.stderr)
+    return 0

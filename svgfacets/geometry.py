@@ -1,0 +1,120 @@
+"""Pure array geometry on facets: normals, areas, centroids, rotations, clipping.
+
+Nothing here knows about scenes, cameras or colours. Facets are planar
+polygons stored as ``corners : (n, k, 3) float64``; a triangle written as a
+quad repeats a corner, which every function here accepts without a special
+case (the Newell normal of a repeated corner is simply a zero-length edge).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def newell(corners: np.ndarray) -> np.ndarray:
+    """Area vectors of planar polygons by Newell's method.
+
+    Parameters
+    ----------
+    corners : (n, k, 3) float
+        Polygon corners in order; repeated corners are allowed.
+
+    Returns
+    -------
+    (n, 3) float
+        Normal vectors whose length is the polygon's area and whose direction
+        follows the right-hand rule on the corner order.
+
+    The corners are taken relative to their mean first, so that a small
+    facet far from the origin does not lose its digits to cancellation.
+
+    >>> newell(np.array([[[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.]]]))
+    array([[0., 0., 1.]])
+    """
+    local = corners - corners.mean(axis=1, keepdims=True)
+    return 0.5 * np.cross(local, np.roll(local, -1, axis=1)).sum(axis=1)
+
+
+def unit_normals(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit normals and areas; a zero-area facet gets the normal (0, 0, 0).
+
+    Returns
+    -------
+    normals : (n, 3) float, unit length or zero, never NaN
+    areas : (n,) float
+    """
+    vectors = newell(corners)
+    areas = np.linalg.norm(vectors, axis=1)
+    safe = np.where(areas > 0, areas, 1.0)
+    normals = np.where((areas > 0)[:, None], vectors / safe[:, None], 0.0)
+    return normals, areas
+
+
+def rotation(degrees) -> np.ndarray:
+    """Rotation matrix for (rx, ry, rz) degrees: about x, then y, then z.
+
+    Returns
+    -------
+    (3, 3) float
+        ``Rz @ Ry @ Rx``: applied to column vectors, x turns first.
+    """
+    rx, ry, rz = np.deg2rad(np.asarray(degrees, dtype=float))
+    cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
+    turn_x = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    turn_y = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    turn_z = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    return turn_z @ turn_y @ turn_x
+
+
+def place(corners: np.ndarray, center, rotate) -> np.ndarray:
+    """Rotate corners built around the origin, then move them to ``center``."""
+    corners = corners @ rotation(rotate).T if any(rotate) else corners
+    return corners + np.asarray(center, dtype=float)
+
+
+def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
+    """Clip polygons to the half-space ``p_z >= z`` (Sutherland-Hodgman, one plane).
+
+    Parameters
+    ----------
+    polygons : (n, k, 3) float
+    z : float
+
+    Returns
+    -------
+    clipped : (n, 2k, 3) float
+        Each polygon's kept part; unused slots repeat the last kept corner, so
+        the result is again a valid (degenerate-edged) polygon.
+    kept : (n,) bool
+        False where nothing of the polygon lies above the plane.
+
+    A crossing point is interpolated from the lower corner towards the upper
+    one, so the two facets sharing an edge get bit-identical cut points.
+    """
+    n, k, _ = polygons.shape
+    start = polygons
+    end = np.roll(polygons, -1, axis=1)
+    start_in = start[..., 2] >= z
+    end_in = end[..., 2] >= z
+    low = np.where((start[..., 2] <= end[..., 2])[..., None], start, end)
+    high = np.where((start[..., 2] <= end[..., 2])[..., None], end, start)
+    span = high[..., 2] - low[..., 2]
+    t = np.divide(z - low[..., 2], span, out=np.zeros_like(span), where=span > 0)
+    cut = low + t[..., None] * (high - low)
+    cut[..., 2] = z
+    # Per edge (start -> end) emit up to two points: the start if inside, then
+    # the crossing if the edge crosses the plane.
+    first = np.where(start_in[..., None], start, cut)
+    first_ok = start_in | (start_in != end_in)
+    second_ok = start_in & ~end_in
+    points = np.stack([first, cut], axis=2).reshape(n, 2 * k, 3)
+    valid = np.stack([first_ok, second_ok], axis=2).reshape(n, 2 * k)
+    # When the start is outside but the edge crosses, "first" is the crossing;
+    # the pair (outside start, crossing) then yields one point, as it should.
+    order = np.argsort(~valid, axis=1, kind="stable")
+    points = np.take_along_axis(points, order[..., None], axis=1)
+    count = valid.sum(axis=1)
+    last = np.take_along_axis(points, np.maximum(count - 1, 0)[:, None, None], axis=1)
+    slots = np.arange(2 * k)[None, :] >= count[:, None]
+    points = np.where(slots[..., None], last, points)
+    return points, count >= 3

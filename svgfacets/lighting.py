@@ -1,0 +1,48 @@
+"""The seed's lighting: ambient + diffuse + a specular patch, as ramp indices."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def shade(normals: np.ndarray, light, eye: np.ndarray) -> np.ndarray:
+    """Ramp index per facet.
+
+    Parameters
+    ----------
+    normals : (n, 3) float
+        Unit normals, oriented towards the side that is seen.
+    light : Light
+        ``direction`` (unit, towards the source), ``ambient``, ``diffuse``,
+        ``specular_threshold``, ``specular_gain``, ``background_index`` and
+        ``unlit`` (``"background"`` or ``"ambient"``).
+    eye : (3,) float
+        Unit vector towards the eye.
+
+    Returns
+    -------
+    (n,) int64 in 0..255
+
+    The seed computes ``icolor = ambient + diffuse * (N . S)`` into an int
+    (truncation); if that falls below the background index (20) the facet is
+    painted the background colour, else ``(R . O - 0.92) * 55 / 0.08`` is
+    added when ``R . O > 0.92`` with ``R = 2 (S . N) N - S``. With
+    ``unlit = "ambient"`` the cosine is clamped at 0 instead (the seed's
+    torus: ``30 + 205 * max(cos, 0)``). Indices above 255 are clamped (the
+    seed's 25 + 180 + 55 would overrun its table).
+    """
+    s = np.asarray(light.direction, dtype=float)
+    cosine = normals @ s
+    if light.unlit == "ambient":
+        index = np.trunc(light.ambient + light.diffuse * np.maximum(cosine, 0.0))
+    else:
+        index = np.trunc(light.ambient + light.diffuse * cosine)
+    reflected = 2 * cosine[:, None] * normals - s
+    mirror = reflected @ eye
+    threshold = light.specular_threshold
+    gain = light.specular_gain / max(1.0 - threshold, 1e-12)
+    lit = (cosine > 0) & (mirror > threshold) & (index >= light.background_index)
+    index = np.where(lit, np.trunc(index + (mirror - threshold) * gain), index)
+    if light.unlit == "background":
+        index = np.where(index < light.background_index, light.background_index, index)
+    return np.clip(index, 0, 255).astype(np.int64)

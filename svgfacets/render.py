@@ -1,0 +1,190 @@
+"""The pipeline: scene -> facets -> normals -> shading -> visibility -> shadow -> SVG."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import outline, svg
+from .colors import hex_color
+from .facets import Facets, tessellate
+from .geometry import unit_normals
+from .lighting import shade
+from .ordering import cull, painter
+from .projection import View, view
+from .scene import Scene
+from .shadow import cast_shadow
+from .svg import Layer, Picture, grouped_path_data, path_data, polygons_data
+from .writer import write_output
+
+
+@dataclass
+class Stats:
+    """What a render did, for ``--verbose`` and the SVG's ``<desc>``."""
+
+    facets: int = 0
+    dropped: int = 0
+    culled: int = 0
+    drawn: int = 0
+    paths: int = 0
+    order: str = ""
+
+
+def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float = 1.0) -> str:
+    """Render ``scene`` to SVG text; write it to ``path`` (.svg, .png, .pdf) if given.
+
+    >>> import svgfacets
+    >>> text = svgfacets.render(svgfacets.Scene([svgfacets.sphere(meridians=8, parallels=4)]))
+    >>> "<path" in text
+    True
+    """
+    stats = stats if stats is not None else Stats()
+    facets, normals = facets_and_normals(scene, stats)
+    camera = resolve_view(scene, facets)
+    two_sided = ~np.array([s.closed for s in scene.shapes], dtype=bool)[facets.shape] if len(facets) else np.zeros(0, bool)
+    normals = np.where((two_sided & (normals @ camera.eye < 0))[:, None], -normals, normals)
+    indices = shade(normals, scene.light, camera.eye)
+    shadow = shadow_layer(scene, facets, normals, two_sided, camera)
+    visible = cull(normals, camera.eye, ~two_sided)
+    stats.culled = int((~visible).sum())
+    picture = compose(scene, facets.take(visible), indices[visible], camera, shadow, stats)
+    text = '<?xml version="1.0" encoding="utf-8"?>\n' + svg.to_svg(picture)
+    if path is not None:
+        write_output(text, path, scale=scale)
+    return text
+
+
+def facets_and_normals(scene: Scene, stats: Stats) -> tuple[Facets, np.ndarray]:
+    """Tessellate every shape and drop zero-area facets (normals would be undefined)."""
+    facets = tessellate(scene.shapes)
+    normals, areas = unit_normals(facets.corners)
+    size = max([s.extent() for s in scene.shapes], default=1.0)
+    keep = areas > (1e-9 * size) ** 2
+    stats.facets, stats.dropped = len(facets), int((~keep).sum())
+    return facets.take(keep), normals[keep]
+
+
+def resolve_view(scene: Scene, facets: Facets) -> View:
+    """The camera, fitted to the shapes and the ground unless zoom/origin are given."""
+    points = [facets.corners.reshape(-1, 3)]
+    if scene.ground is not None:
+        points.append(scene.ground.polygon())
+    c = scene.camera
+    return view(c.alpha, c.azimuth, c.zoom, c.origin, np.concatenate(points),
+                scene.canvas.width, scene.canvas.height, scene.canvas.margin)
+
+
+def grid(screen: np.ndarray, scale: int) -> np.ndarray:
+    """Screen px -> the integer viewBox grid (10 ** precision units per px)."""
+    return np.rint(screen * scale).astype(np.int64)
+
+
+def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
+    """The cast shadow as one nonzero path (the union of the lit facets' shadows)."""
+    ground = scene.ground
+    if ground is None or not ground.shadow:
+        return None
+    polygons = cast_shadow(facets.corners, normals, two_sided, scene.light.direction, ground.z)
+    if len(polygons) == 0:
+        return None
+    points, starts, _ = outline.union(grid(camera.project(polygons), _scale(scene)))
+    return Layer(path_data(points, starts), hex_color_of(ground.shadow_color))
+
+
+def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
+    """Order the visible facets, colour them and reduce them to paths."""
+    scale = _scale(scene)
+    ground = None
+    if scene.ground is not None:
+        g = grid(camera.project(scene.ground.polygon()), scale)
+        ground = Layer(polygons_data(g[None]), hex_color_of(scene.ground.color))
+    screen = grid(camera.project(facets.corners), scale)
+    ramps = np.stack([s.colors() for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
+    styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
+    wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
+    layers, silhouette = [], ""
+    single_convex = len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed
+    if single_convex:
+        stats.order = "cull (one closed convex shape)"
+        layers = (wire_edges(screen, ramps[0]) if wire.any() else bands(screen, indices, ramps[0]))
+    elif len(facets):
+        stats.order = "painter"
+        order = painter(camera.depth(facets.corners).mean(axis=1))
+        layers = runs(screen[order], indices[order], facets.shape[order], wire[order], ramps,
+                      scene.canvas.background)
+    shaded = ~wire
+    if shaded.any():
+        points, starts, _ = outline.union(screen[shaded])
+        silhouette = path_data(points, starts)
+    stats.drawn, stats.paths = len(facets), len(layers)
+    description = scene.canvas.description or (
+        f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled; "
+        f"order: {stats.order or 'none'}; {stats.paths} paths")
+    return Picture(scene.canvas.width, scene.canvas.height, scale, hex_color_of(scene.canvas.background),
+                   scene.canvas.title, description, ground, shadow, silhouette, layers)
+
+
+def bands(screen, indices, ramp) -> list[Layer]:
+    """One path per colour: the outline of all facets of that ramp index.
+
+    Used when order does not matter (the visible facets of one closed convex
+    shape never overlap): same-coloured neighbours merge, so inner edges
+    vanish from the file and from the raster.
+    """
+    values, group = np.unique(indices, return_inverse=True)
+    points, starts, loop_group = outline.union(screen, group)
+    data = grouped_path_data(points, starts, loop_group, len(values))
+    colors = [hex_color(c) for c in ramp[values]]
+    return [Layer(d, c, c) for d, c in zip(data, colors) if d]
+
+
+def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
+    """Painter-ordered paths: consecutive facets of one colour share a path.
+
+    Merging only consecutive facets keeps the drawing order exactly; a
+    wireframe facet is its own path (filled with the background, stroked in
+    the ramp's full colour), so later facets hide the lines behind them.
+    """
+    key = shape * 256 + indices
+    new = np.ones(len(key), dtype=bool)
+    new[1:] = (key[1:] != key[:-1]) | wire[1:] | wire[:-1]
+    run = np.cumsum(new) - 1
+    points, starts, loop_run = outline.union(screen, run)
+    data = grouped_path_data(points, starts, loop_run, int(run[-1]) + 1)
+    first = np.flatnonzero(new)
+    fills = [hex_color(c) for c in ramps[shape[first], indices[first]]]
+    lines = [hex_color(c) for c in ramps[shape[first], 205]]
+    back = hex_color_of(background)
+    layers = []
+    for d, fill, line, is_wire in zip(data, fills, lines, wire[first].tolist()):
+        if d:
+            layers.append(Layer(d, back, line, width=1.0) if is_wire else Layer(d, fill, fill))
+    return layers
+
+
+def wire_edges(screen, ramp) -> list[Layer]:
+    """The seed's ``facettes()``: every edge of the visible facets, once."""
+    start = screen.reshape(-1, 2)
+    end = np.roll(screen, -1, axis=1).reshape(-1, 2)
+    proper = np.any(start != end, axis=1)
+    start, end = start[proper], end[proper]
+    swap = _less(end, start)[:, None]
+    pairs = np.concatenate([np.where(swap, end, start), np.where(swap, start, end)], axis=1)
+    unique = np.unique(pairs, axis=0)
+    d = path_data(unique.reshape(-1, 2), np.arange(0, 2 * len(unique) + 1, 2), closed=False)
+    return [Layer(d, None, hex_color(ramp[205]), width=1.0)]
+
+
+def _less(a, b):
+    """Row-wise lexicographic ``a < b`` for (n, 2) int arrays."""
+    return (a[:, 0] < b[:, 0]) | ((a[:, 0] == b[:, 0]) & (a[:, 1] < b[:, 1]))
+
+
+def _scale(scene: Scene) -> int:
+    return 10 ** scene.canvas.precision
+
+
+def hex_color_of(value: str) -> str:
+    from .colors import parse_color
+    return hex_color(parse_color(value))

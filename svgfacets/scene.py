@@ -1,0 +1,240 @@
+"""Scene description: frozen dataclasses, and ``load_scene`` for TOML files.
+
+Scene files are plain data read with the standard library's ``tomllib``;
+nothing in them is ever executed.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from . import colors
+from .shapes import KINDS, Shape, Sphere, make
+from .validate import SceneError, choice, number, text, unknown_keys, vector
+
+SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
+
+
+def _set(obj, name, value):
+    object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True)
+class Canvas:
+    """The picture: size in px, background, title and description, precision.
+
+    ``precision`` is the number of decimals of a pixel kept in coordinates
+    (0 to 3): coordinates are written as integers in a viewBox scaled by
+    ``10 ** precision``. ``margin`` is the free border (px) kept when the
+    camera fits the scene.
+    """
+
+    width: int = 800
+    height: int = 800
+    background: str = "#140000"     # seed: co[20], the ramp's background index
+    title: str = "svgfacets"
+    description: str = ""
+    precision: int = 1
+    margin: float = 24.0
+
+    def __post_init__(self):
+        _set(self, "width", number(self.width, "width", low=1, high=100_000, integer=True))
+        _set(self, "height", number(self.height, "height", low=1, high=100_000, integer=True))
+        colors.parse_color(self.background, "background")
+        _set(self, "title", text(self.title, "title"))
+        _set(self, "description", text(self.description, "description"))
+        _set(self, "precision", number(self.precision, "precision", low=0, high=3, integer=True))
+        _set(self, "margin", number(self.margin, "margin", low=0))
+
+
+@dataclass(frozen=True)
+class Camera:
+    """The seed's parallel projection.
+
+    ``alpha``: degrees of the eye above the horizontal (seed: 45).
+    ``azimuth``: degrees, from +x towards +y, of the horizontal direction
+    towards the eye (seed: 225, the eye on the side of negative x and y).
+    ``zoom`` (px per unit) and ``origin`` ([x, y] px of the scene origin):
+    chosen to fit the canvas when absent; given, they are the seed's.
+    """
+
+    alpha: float = 45.0
+    azimuth: float = 225.0
+    zoom: float | None = None
+    origin: tuple | None = None
+
+    def __post_init__(self):
+        _set(self, "alpha", number(self.alpha, "alpha", low=-90, high=90))
+        _set(self, "azimuth", number(self.azimuth, "azimuth", low=-360, high=720))
+        if self.zoom is not None:
+            _set(self, "zoom", number(self.zoom, "zoom", low=0, low_open=True))
+        if self.origin is not None:
+            _set(self, "origin", vector(self.origin, "origin", 2))
+
+
+@dataclass(frozen=True)
+class Light:
+    """Parallel light and the seed's shading constants.
+
+    ``direction`` points towards the source (normalised here). A facet whose
+    index ``ambient + diffuse * cos`` falls below ``background_index`` takes
+    the ramp's colour at that index, which for the red ramp is the seed's
+    background ``co[20]`` (``unlit = "background"``, the seed's rule), or
+    has its cosine clamped at 0 (``unlit = "ambient"``, the seed's torus).
+    """
+
+    direction: tuple = (0.0, -1.0, 1.0)
+    ambient: float = 25.0
+    diffuse: float = 180.0
+    specular_threshold: float = 0.92
+    specular_gain: float = 55.0
+    background_index: int = 20
+    unlit: str = "background"
+
+    def __post_init__(self):
+        direction = np.asarray(vector(self.direction, "direction", 3))
+        length = float(np.linalg.norm(direction))
+        if not length > 0 or not math.isfinite(length):
+            raise SceneError("direction", "must be a non-zero vector towards the light, got [0, 0, 0]")
+        _set(self, "direction", tuple(float(v) for v in direction / length))
+        _set(self, "ambient", number(self.ambient, "ambient", low=0, high=255))
+        _set(self, "diffuse", number(self.diffuse, "diffuse", low=0, high=255))
+        _set(self, "specular_threshold", number(self.specular_threshold, "specular_threshold", low=-1, high=1, ))
+        if self.specular_threshold >= 1:
+            raise SceneError("specular_threshold", "must be < 1, got 1.0")
+        _set(self, "specular_gain", number(self.specular_gain, "specular_gain", low=0, high=255))
+        _set(self, "background_index", number(self.background_index, "background_index", low=0, high=255, integer=True))
+        _set(self, "unlit", choice(self.unlit, "unlit", ("background", "ambient")))
+
+
+@dataclass(frozen=True)
+class Ground:
+    """A horizontal polygon at height ``z`` that receives the cast shadow."""
+
+    z: float = -1.0
+    corners: tuple = SEED_GROUND
+    color: str = "#00a000"
+    shadow_color: str = "#004000"
+    shadow: bool = True
+
+    def __post_init__(self):
+        _set(self, "z", number(self.z, "z"))
+        if isinstance(self.corners, (str, bytes)) or not hasattr(self.corners, "__len__") or len(self.corners) < 3:
+            raise SceneError("corners", "must be a list of at least 3 [x, y] points")
+        _set(self, "corners", tuple(vector(c, f"corners[{i}]", 2) for i, c in enumerate(self.corners)))
+        colors.parse_color(self.color, "color")
+        colors.parse_color(self.shadow_color, "shadow_color")
+        if not isinstance(self.shadow, bool):
+            raise SceneError("shadow", f"must be true or false, got {self.shadow!r}")
+
+    def polygon(self) -> np.ndarray:
+        """``(k, 3)`` corners in 3D."""
+        xy = np.asarray(self.corners, dtype=float)
+        return np.column_stack([xy, np.full(len(xy), self.z)])
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Shapes, canvas, camera, light and an optional ground.
+
+    >>> import svgfacets
+    >>> scene = svgfacets.Scene([svgfacets.sphere(meridians=24, parallels=12)])
+    >>> svgfacets.render(scene).startswith("<?xml")
+    True
+    """
+
+    shapes: tuple = ()
+    canvas: Canvas = field(default_factory=Canvas)
+    camera: Camera = field(default_factory=Camera)
+    light: Light = field(default_factory=Light)
+    ground: Ground | None = None
+
+    def __post_init__(self):
+        shapes = tuple(self.shapes) if not isinstance(self.shapes, Shape) else (self.shapes,)
+        for i, shape in enumerate(shapes):
+            if not isinstance(shape, Shape):
+                raise SceneError(f"shape[{i}]", f"must be a shape (sphere, torus), got {type(shape).__name__}")
+        _set(self, "shapes", shapes)
+        for name, cls in (("canvas", Canvas), ("camera", Camera), ("light", Light)):
+            if not isinstance(getattr(self, name), cls):
+                raise SceneError(name, f"must be a {cls.__name__}")
+        if self.ground is not None and not isinstance(self.ground, Ground):
+            raise SceneError("ground", "must be a Ground or None")
+
+    def replace(self, **changes) -> "Scene":
+        return replace(self, **changes)
+
+    def _repr_svg_(self) -> str:
+        from .render import render
+        return render(self)
+
+
+def seed_scene() -> Scene:
+    """The seed's full figure: a 150 x 150 sphere above a green ground, with its shadow."""
+    return Scene(
+        shapes=(Sphere(),),
+        ground=Ground(),
+        canvas=Canvas(title="svgfacets: the seed's sphere, ground and cast shadow"),
+    )
+
+
+TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground}
+
+
+def load_scene(path) -> Scene:
+    """Read a TOML scene file; any problem raises one :class:`SceneError` line."""
+    name = str(path)
+    try:
+        with open(path, "rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise SceneError("file", "does not exist", name) from None
+    except OSError as error:
+        raise SceneError("file", f"cannot be read ({error.strerror})", name) from None
+    except tomllib.TOMLDecodeError as error:
+        raise SceneError("toml", f"malformed TOML: {error}", name) from None
+    except UnicodeDecodeError:
+        raise SceneError("toml", "malformed TOML: not UTF-8 text", name) from None
+    return scene_from_dict(data, name)
+
+
+def scene_from_dict(data: dict, file: str | None = None) -> Scene:
+    """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries)."""
+    try:
+        unknown_keys(data, list(TABLES) + ["shape"], "")
+        parts = {}
+        for name, cls in TABLES.items():
+            if name not in data:
+                continue
+            table = data[name]
+            if not isinstance(table, dict):
+                raise SceneError(name, "must be a table")
+            unknown_keys(table, [f.name for f in fields(cls)], name)
+            try:
+                parts[name] = cls(**table)
+            except SceneError as error:
+                raise error.within(name) from None
+        entries = data.get("shape", [])
+        if not isinstance(entries, list):
+            raise SceneError("shape", "must be an array of tables, written [[shape]]")
+        shapes = []
+        for i, entry in enumerate(entries):
+            where = f"shape[{i}]"
+            if not isinstance(entry, dict):
+                raise SceneError(where, "must be a table")
+            params = dict(entry)
+            kind = params.pop("kind", None)
+            if kind is None:
+                raise SceneError(f"{where}.kind", f"is missing (one of {', '.join(map(repr, KINDS))})")
+            choice(kind, f"{where}.kind", tuple(KINDS))
+            try:
+                shapes.append(make(kind, params))
+            except SceneError as error:
+                raise error.within(where) from None
+        return Scene(shapes=tuple(shapes), **parts)
+    except SceneError as error:
+        raise SceneError(error.key, error.message, file or error.file) from None

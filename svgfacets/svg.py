@@ -1,0 +1,166 @@
+"""SVG text from integer outlines, through svgwrite (validation off).
+
+Coordinates are integers in a viewBox scaled by ``10 ** precision``: a shared
+vertex is the same integer in every path that uses it, nothing is rounded
+twice, and path data needs no decimal points. Paths use relative ``l``
+commands after an absolute ``M``, formatted for whole arrays at once.
+
+The facets are defined once in ``<defs>`` and drawn twice with ``<use>``:
+first with a stroke in each path's own colour, clipped to the silhouette
+(the *underlay*), then exactly, unstroked. Antialiasing lets the underlay,
+not the background, show through the shared edges: that is what removes the
+seams (the conflation artefact) without moving any edge or growing the
+silhouette, for the cost of one ``stroke`` attribute per path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import svgwrite
+
+#: Width (px) of the underlay's stroke; see tests/test_seams.py and the README.
+UNDERLAY_WIDTH = 1.0
+
+_PIECES = np.array(["M%d %d", "M%d %dz", "l%d %d", "l%d %dz", " %d %d", " %d %dz"])
+_PIECES = np.concatenate([_PIECES, np.char.add("|", _PIECES)])
+
+
+def path_data(points: np.ndarray, starts: np.ndarray, closed: bool = True) -> str:
+    """Path data for loops on the integer grid.
+
+    Parameters
+    ----------
+    points : (p, 2) int
+        Loop vertices, loop after loop.
+    starts : (L + 1,) int
+        Loop ``i`` is ``points[starts[i]:starts[i + 1]]``.
+    closed : bool
+        Close every loop with ``z`` (polygons) or leave it open (polylines).
+
+    >>> path_data(np.array([[10, 20], [30, 20], [30, 5]]), np.array([0, 3]))
+    'M10 20l20 0 0-15z'
+    """
+    return grouped_path_data(points, starts, np.zeros(len(starts) - 1, np.int64), 1, closed)[0]
+
+
+def grouped_path_data(points, starts, loop_groups, count: int, closed: bool = True) -> list[str]:
+    """Path data of each group of loops, formatted in one pass.
+
+    ``loop_groups`` (L,) gives each loop's group, sorted; returns ``count``
+    strings (empty for a group without loops).
+    """
+    points = np.asarray(points, dtype=np.int64)
+    starts = np.asarray(starts, dtype=np.int64)
+    loop_groups = np.asarray(loop_groups, dtype=np.int64)
+    if len(points) == 0:
+        return [""] * count
+    points, starts = _drop_repeats(points, starts)
+    total = len(points)
+    first = np.zeros(total, dtype=bool)
+    first[starts[:-1]] = True
+    second = np.zeros(total + 1, dtype=bool)
+    second[starts[:-1] + 1] = True
+    second = second[:total] & ~first
+    last = np.zeros(total, dtype=bool)
+    last[starts[1:] - 1] = closed
+    opens = np.zeros(total, dtype=bool)
+    new_group = np.ones(len(loop_groups), dtype=bool)
+    new_group[1:] = loop_groups[1:] != loop_groups[:-1]
+    opens[starts[:-1][new_group]] = True
+    values = np.where(first[:, None], points, points - np.roll(points, 1, axis=0))
+    kind = np.where(first, 0, np.where(second, 2, 4)) + last + 6 * opens
+    text = "".join(_PIECES[kind].tolist()) % tuple(values.ravel().tolist())
+    pieces = text.replace(" -", "-").split("|")[1:]
+    result = [""] * count
+    for group, piece in zip(loop_groups[new_group].tolist(), pieces):
+        result[group] = piece
+    return result
+
+
+def polygons_data(polygons: np.ndarray) -> str:
+    """Path data for ``(m, k, 2)`` integer polygons, one closed subpath each."""
+    m, k, _ = polygons.shape
+    return path_data(polygons.reshape(-1, 2), np.arange(0, m * k + 1, k))
+
+
+def _drop_repeats(points: np.ndarray, starts: np.ndarray):
+    """Remove a vertex equal to the one before it in its loop (zero-length edges)."""
+    count = len(points)
+    same = np.zeros(count, dtype=bool)
+    same[1:] = np.all(points[1:] == points[:-1], axis=1)
+    same[starts[:-1]] = False
+    if not same.any():
+        return points, starts
+    keep = ~same
+    kept_before = np.concatenate([[0], np.cumsum(keep)])
+    return points[keep], kept_before[starts]
+
+
+@dataclass
+class Layer:
+    """One ``<path>``: data on the integer grid, fill and stroke colours.
+
+    ``width`` is an own stroke width in px (wireframes); ``None`` lets the
+    underlay/overlay ``<use>`` decide.
+    """
+
+    d: str
+    fill: str | None
+    stroke: str | None = None
+    width: float | None = None
+
+
+@dataclass
+class Picture:
+    """Everything the SVG shows, already reduced to path data."""
+
+    width: int
+    height: int
+    scale: int                      # viewBox units per px, 10 ** precision
+    background: str
+    title: str
+    description: str
+    ground: Layer | None = None
+    shadow: Layer | None = None     # clipped to the ground
+    silhouette: str = ""            # clips the underlay
+    layers: list = field(default_factory=list)
+
+
+def to_svg(picture: Picture) -> str:
+    """The SVG document as text (deterministic: same picture, same bytes)."""
+    s = picture.scale
+    drawing = svgwrite.Drawing(size=(picture.width, picture.height), profile="full", debug=False)
+    drawing.viewbox(0, 0, picture.width * s, picture.height * s)
+    drawing.set_desc(title=picture.title, desc=picture.description or None)
+    drawing.add(drawing.rect(size=(picture.width * s, picture.height * s), fill=picture.background))
+    if picture.ground is not None:
+        drawing.add(drawing.path(d=picture.ground.d, fill=picture.ground.fill))
+        if picture.shadow is not None and picture.shadow.d:
+            clip = drawing.defs.add(drawing.clipPath(id="ground"))
+            clip.add(drawing.path(d=picture.ground.d))
+            drawing.add(drawing.path(d=picture.shadow.d, fill=picture.shadow.fill,
+                                     clip_path="url(#ground)"))
+    if picture.layers:
+        facets = drawing.defs.add(drawing.g(id="facets"))
+        for layer in picture.layers:
+            attributes = {"fill": layer.fill or "none"}
+            if layer.stroke:
+                attributes["stroke"] = layer.stroke
+            if layer.width is not None:
+                attributes["stroke_width"] = _number(layer.width * s)
+                attributes["stroke_linejoin"] = "round"
+            facets.add(drawing.path(d=layer.d, **attributes))
+        if picture.silhouette and any(layer.width is None for layer in picture.layers):
+            clip = drawing.defs.add(drawing.clipPath(id="silhouette"))
+            clip.add(drawing.path(d=picture.silhouette))
+            drawing.add(drawing.use("#facets", stroke_width=_number(UNDERLAY_WIDTH * s),
+                                    stroke_linejoin="round", clip_path="url(#silhouette)"))
+        drawing.add(drawing.use("#facets", stroke_width="0"))
+    return drawing.tostring()
+
+
+def _number(value: float) -> str:
+    text = f"{value:.3f}".rstrip("0").rstrip(".")
+    return text or "0"
