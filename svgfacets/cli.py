@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 import traceback
@@ -12,9 +13,18 @@ from . import __version__
 from .render import Stats, render
 from .scene import load_scene, seed_scene
 from .validate import SceneError
-from .writer import OutputError, check_output
+from .writer import OutputError, check_output, write_output
 
-GALLERY = Path(__file__).parent / "gallery"
+MAX_SCALE = 32.0
+
+
+def gallery_scenes() -> list[Path]:
+    """The gallery's TOML scenes: installed with the package, or the checkout's gallery/."""
+    for folder in (Path(__file__).parent / "gallery", Path(__file__).parent.parent / "gallery"):
+        scenes = sorted(folder.glob("*.toml"))
+        if scenes:
+            return scenes
+    return []
 
 
 def parser() -> argparse.ArgumentParser:
@@ -59,8 +69,8 @@ def main(argv=None) -> int:
 
 
 def render_command(args) -> int:
-    if args.scale <= 0 or args.scale != args.scale:
-        raise OutputError(f"--scale: must be a positive number, got {args.scale}")
+    if not (math.isfinite(args.scale) and 0 < args.scale <= MAX_SCALE):
+        raise OutputError(f"--scale: must be a number > 0 and <= {MAX_SCALE}, got {args.scale}")
     to_stdout = args.output == "-"
     if not to_stdout:
         check_output(args.output)
@@ -79,17 +89,18 @@ def render_command(args) -> int:
 
 
 def gallery_command(args) -> int:
-    folder = Path(args.output)
-    folder.mkdir(parents=True, exist_ok=True)
-    scenes = sorted(GALLERY.glob("*.toml"))
+    scenes = gallery_scenes()
     if not scenes:
-        raise OutputError(f"{GALLERY}: no gallery scenes found (is the package installed whole?)")
+        raise OutputError("gallery: no gallery scenes found (is the package installed whole?)")
+    folder = Path(args.output)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{folder}: exists and is not a directory")
+    folder.mkdir(parents=True, exist_ok=True)
     for number, path in enumerate(scenes, 1):
         started = time.perf_counter()
         print(f"[{number}/{len(scenes)}] {path.stem} ...", end="", file=sys.stderr, flush=True)
         scene = load_scene(path)
         text = render(scene, folder / f"{path.stem}.svg")
-        from .writer import write_output
         write_output(text, folder / f"{path.stem}.png")
         print(f" {len(text.encode()):,} bytes, {time.perf_counter() - started:.2f} s", file=sys.stderr)
     return 0

@@ -25,14 +25,26 @@ def newell(corners: np.ndarray) -> np.ndarray:
         Normal vectors whose length is the polygon's area and whose direction
         follows the right-hand rule on the corner order.
 
-    The corners are taken relative to their mean first, so that a small
-    facet far from the origin does not lose its digits to cancellation.
+    Only differences of corners enter, so a small facet far from the origin
+    does not lose its digits to cancellation.
 
     >>> newell(np.array([[[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.]]]))
     array([[0., 0., 1.]])
     """
+    if corners.shape[1] == 4:
+        # For a quadrilateral the Newell sum reduces to half the cross product
+        # of its diagonals, which needs no reference point (a repeated corner
+        # makes it a triangle's area vector).
+        return 0.5 * _cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
     local = corners - corners.mean(axis=1, keepdims=True)
-    return 0.5 * np.cross(local, np.roll(local, -1, axis=1)).sum(axis=1)
+    return 0.5 * _cross(local, np.roll(local, -1, axis=1)).sum(axis=1)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product over the last axis (faster than np.cross on small arrays)."""
+    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
+    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
 
 
 def unit_normals(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -125,17 +125,23 @@ def _chain(start: np.ndarray, end: np.ndarray):
     leaving = np.argsort(start, kind="stable")
     successor = np.empty(count, dtype=np.int64)
     successor[arriving] = leaving
-    rounds = max(1, int(np.ceil(np.log2(count))) + 1)
+    # Smallest index on each loop: after r doublings an edge has seen 2**r
+    # successors; labels are final once every edge agrees with its successor
+    # (then a label is constant along each loop, and the loop's minimum holds
+    # its own index as label).
     label, jump = np.arange(count), successor.copy()
-    for _ in range(rounds):
+    while True:
         label = np.minimum(label, label[jump])
+        if np.array_equal(label, label[successor]):
+            break
         jump = jump[jump]
     # Rank along the loop: cut each cycle just before its leader, then count
     # the steps to the cut by pointer doubling (list ranking).
-    is_leader = label == np.arange(count)
-    nxt = np.where(is_leader[successor], np.arange(count), successor)
-    steps = np.where(nxt == np.arange(count), 0, 1)
-    for _ in range(rounds):
+    itself = np.arange(count)
+    is_leader = label == itself
+    nxt = np.where(is_leader[successor], itself, successor)
+    steps = (nxt != itself).astype(np.int64)
+    while np.any(nxt != nxt[nxt]):
         steps = steps + steps[nxt]
         nxt = nxt[nxt]
     # steps = distance to the loop's last edge; the leader has the largest.

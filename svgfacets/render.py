@@ -40,11 +40,7 @@ def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float 
     True
     """
     stats = stats if stats is not None else Stats()
-    facets, normals = facets_and_normals(scene, stats)
-    camera = resolve_view(scene, facets)
-    two_sided = ~np.array([s.closed for s in scene.shapes], dtype=bool)[facets.shape] if len(facets) else np.zeros(0, bool)
-    normals = np.where((two_sided & (normals @ camera.eye < 0))[:, None], -normals, normals)
-    indices = shade(normals, scene.light, camera.eye)
+    facets, normals, two_sided, indices, camera = lit_facets(scene, stats)
     shadow = shadow_layer(scene, facets, normals, two_sided, camera)
     visible = cull(normals, camera.eye, ~two_sided)
     stats.culled = int((~visible).sum())
@@ -53,6 +49,17 @@ def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float 
     if path is not None:
         write_output(text, path, scale=scale)
     return text
+
+
+def lit_facets(scene: Scene, stats: Stats):
+    """Facets, normals turned towards the side seen, two-sidedness, ramp indices, camera."""
+    facets, normals = facets_and_normals(scene, stats)
+    camera = resolve_view(scene, facets)
+    closed = np.array([s.closed for s in scene.shapes], dtype=bool)
+    two_sided = ~closed[facets.shape] if len(facets) else np.zeros(0, bool)
+    # An open surface is seen from both sides: shade the side facing the eye.
+    normals = np.where((two_sided & (normals @ camera.eye < 0))[:, None], -normals, normals)
+    return facets, normals, two_sided, shade(normals, scene.light, camera.eye), camera
 
 
 def facets_and_normals(scene: Scene, stats: Stats) -> tuple[Facets, np.ndarray]:
@@ -103,16 +110,15 @@ def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
     ramps = np.stack([s.colors() for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
     wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
-    layers, silhouette = [], ""
-    single_convex = len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed
-    if single_convex:
-        stats.order = "cull (one closed convex shape)"
+    order, stats.order = drawing_order(scene, facets, camera)
+    if stats.order.startswith("cull"):
         layers = (wire_edges(screen, ramps[0]) if wire.any() else bands(screen, indices, ramps[0]))
     elif len(facets):
-        stats.order = "painter"
-        order = painter(camera.depth(facets.corners).mean(axis=1))
         layers = runs(screen[order], indices[order], facets.shape[order], wire[order], ramps,
                       scene.canvas.background)
+    else:
+        layers = []
+    silhouette = ""
     shaded = ~wire
     if shaded.any():
         points, starts, _ = outline.union(screen[shaded])
@@ -125,6 +131,33 @@ def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
                    scene.canvas.title, description, ground, shadow, silhouette, layers)
 
 
+def drawing_order(scene, facets, camera) -> tuple[np.ndarray, str]:
+    """Back-to-front order of the visible facets, and the method that gives it.
+
+    One closed convex shape needs no order at all (its front facets never
+    overlap); anything else is sorted by the painter's rule on the mean
+    depth of each facet's corners.
+    """
+    if len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed:
+        return np.arange(len(facets)), "cull (one closed convex shape)"
+    return painter(camera.depth(facets.corners).mean(axis=1)), "painter"
+
+
+def draw_list(scene: Scene):
+    """The visible facets as drawn: screen polygons (px) and colours, in order.
+
+    Returns ``(screen (n, 4, 2) float, rgb (n, 3) uint8, shape (n,) int)``;
+    the tests rasterise this independently of the SVG.
+    """
+    facets, normals, two_sided, indices, camera = lit_facets(scene, Stats())
+    visible = cull(normals, camera.eye, ~two_sided)
+    facets, indices = facets.take(visible), indices[visible]
+    order, _ = drawing_order(scene, facets, camera)
+    ramps = np.stack([s.colors() for s in scene.shapes])
+    return (camera.project(facets.corners)[order], ramps[facets.shape, indices][order],
+            facets.shape[order])
+
+
 def bands(screen, indices, ramp) -> list[Layer]:
     """One path per colour: the outline of all facets of that ramp index.
 
@@ -132,10 +165,13 @@ def bands(screen, indices, ramp) -> list[Layer]:
     shape never overlap): same-coloured neighbours merge, so inner edges
     vanish from the file and from the raster.
     """
-    values, group = np.unique(indices, return_inverse=True)
+    values, group = np.unique(-indices, return_inverse=True)
+    # Brightest first: the underlay's strokes of darker bands then lie over
+    # brighter ones, never the reverse (measured: fewer out-of-range pixels
+    # where narrow specular bands crowd together, tests/test_seams.py).
     points, starts, loop_group = outline.union(screen, group)
     data = grouped_path_data(points, starts, loop_group, len(values))
-    colors = [hex_color(c) for c in ramp[values]]
+    colors = _hex_table(ramp)[-values]
     return [Layer(d, c, c) for d, c in zip(data, colors) if d]
 
 
@@ -179,6 +215,11 @@ def wire_edges(screen, ramp) -> list[Layer]:
 def _less(a, b):
     """Row-wise lexicographic ``a < b`` for (n, 2) int arrays."""
     return (a[:, 0] < b[:, 0]) | ((a[:, 0] == b[:, 0]) & (a[:, 1] < b[:, 1]))
+
+
+def _hex_table(ramp: np.ndarray) -> np.ndarray:
+    """``(256,)`` array of '#rrggbb' strings for a ramp, formatted once."""
+    return np.array(["#%02x%02x%02x" % tuple(c) for c in ramp.tolist()])
 
 
 def _scale(scene: Scene) -> int:

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import colors
 from .shapes import KINDS, Shape, Sphere, make
-from .validate import SceneError, choice, number, text, unknown_keys, vector
+from .validate import SceneError, check_budget, choice, number, text, unknown_keys, vector
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
@@ -96,16 +96,18 @@ class Light:
     unlit: str = "background"
 
     def __post_init__(self):
-        direction = np.asarray(vector(self.direction, "direction", 3))
-        length = float(np.linalg.norm(direction))
-        if not length > 0 or not math.isfinite(length):
-            raise SceneError("direction", "must be a non-zero vector towards the light, got [0, 0, 0]")
-        _set(self, "direction", tuple(float(v) for v in direction / length))
+        direction = vector(self.direction, "direction", 3)
+        biggest = max(abs(v) for v in direction)
+        if biggest == 0:
+            raise SceneError("direction", f"must be a non-zero vector towards the light, got {list(direction)}")
+        scaled = [v / biggest for v in direction]      # no overflow for huge components
+        length = math.hypot(*scaled)
+        _set(self, "direction", tuple(v / length for v in scaled))
         _set(self, "ambient", number(self.ambient, "ambient", low=0, high=255))
         _set(self, "diffuse", number(self.diffuse, "diffuse", low=0, high=255))
-        _set(self, "specular_threshold", number(self.specular_threshold, "specular_threshold", low=-1, high=1, ))
-        if self.specular_threshold >= 1:
-            raise SceneError("specular_threshold", "must be < 1, got 1.0")
+        _set(self, "specular_threshold", number(self.specular_threshold, "specular_threshold", low=-1, high=1))
+        if self.specular_threshold == 1:
+            raise SceneError("specular_threshold", "must be < 1 (the highlight needs a cone), got 1.0")
         _set(self, "specular_gain", number(self.specular_gain, "specular_gain", low=0, high=255))
         _set(self, "background_index", number(self.background_index, "background_index", low=0, high=255, integer=True))
         _set(self, "unlit", choice(self.unlit, "unlit", ("background", "ambient")))
@@ -159,6 +161,7 @@ class Scene:
             if not isinstance(shape, Shape):
                 raise SceneError(f"shape[{i}]", f"must be a shape (sphere, torus), got {type(shape).__name__}")
         _set(self, "shapes", shapes)
+        check_budget("shapes", sum(shape.facet_count() for shape in shapes))
         for name, cls in (("canvas", Canvas), ("camera", Camera), ("light", Light)):
             if not isinstance(getattr(self, name), cls):
                 raise SceneError(name, f"must be a {cls.__name__}")

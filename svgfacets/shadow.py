@@ -37,16 +37,24 @@ def cast_shadow(corners: np.ndarray, normals: np.ndarray, two_sided: np.ndarray,
 
     Returns
     -------
-    (m, 2k, 3) float
+    (m, k or 2k, 3) float
         Polygons lying in ``z = ground_z`` (parts below the ground are clipped
-        off first); empty when the light is at or below the horizon.
+        off first, which may double the corner slots); empty when the light
+        is at or below the horizon.
     """
     s = np.asarray(direction, dtype=float)
     if s[2] <= HORIZON or len(corners) == 0:
         return np.zeros((0, 2 * corners.shape[1], 3))
     lit = two_sided | (normals @ s > 0)
-    polygons, kept = clip_above(corners[lit], ground_z)
-    polygons = polygons[kept]
+    polygons = corners[lit]
+    below = np.any(polygons[..., 2] < ground_z, axis=1)
+    if below.any():
+        # Only facets reaching below the ground need clipping; the rest keep
+        # their corners (padded by repeating the last one).
+        cut, kept = clip_above(polygons[below], ground_z)
+        whole = polygons[~below]
+        pad = np.repeat(whole[:, -1:], cut.shape[1] - whole.shape[1], axis=1)
+        polygons = np.concatenate([np.concatenate([whole, pad], axis=1), cut[kept]])
     height = polygons[..., 2:3] - ground_z
     return polygons - height * (s / s[2])
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import colors
 from .geometry import place
-from .validate import check_budget, choice, number, unknown_keys, vector
+from .validate import SceneError, check_budget, choice, number, unknown_keys, vector
 
 STYLES = ("shaded", "wireframe")
 
@@ -36,6 +36,8 @@ class Shape:
         self._set("center", vector(self.center, "center", 3))
         self._set("rotate", vector(self.rotate, "rotate", 3))
         self._set("style", choice(self.style, "style", STYLES))
+        if not isinstance(self.ramp, (str, list, tuple)):
+            raise SceneError("ramp", f"must be a ramp name or a list of colour stops, got {self.ramp!r}")
         ramp = self.ramp if isinstance(self.ramp, str) else tuple(
             tuple(s) if isinstance(s, list) else s for s in self.ramp)
         self._set("ramp", ramp)
@@ -54,6 +56,10 @@ class Shape:
 
     def corners(self) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def facet_count(self) -> int:
+        """How many facets ``corners()`` will return (checked before allocating)."""
+        raise NotImplementedError  # pragma: no cover
 
     def extent(self) -> float:
         """A length that bounds the shape's size (for tolerances)."""
@@ -83,9 +89,12 @@ class Sphere(Shape):
         self._set("radius", number(self.radius, "radius", low=0, low_open=True))
         self._set("meridians", number(self.meridians, "meridians", low=3, integer=True))
         self._set("parallels", number(self.parallels, "parallels", low=1, integer=True))
-        check_budget("meridians", self.meridians * (self.parallels + 2))
+        check_budget("meridians", self.facet_count())
         if self.cap is not None:
             self._set("cap", number(self.cap, "cap", low=0, high=45, low_open=False))
+
+    def facet_count(self) -> int:
+        return self.meridians * (self.parallels + 2)
 
     @property
     def cap_degrees(self) -> float:
@@ -138,7 +147,10 @@ class Torus(Shape):
         self._set("minor_radius", number(self.minor_radius, "minor_radius", low=0, low_open=True))
         steps = vector(self.steps, "steps", 2, low=3, integer=True)
         self._set("steps", steps)
-        check_budget("steps", steps[0] * steps[1])
+        check_budget("steps", self.facet_count())
+
+    def facet_count(self) -> int:
+        return self.steps[0] * self.steps[1]
 
     def extent(self) -> float:
         return self.major_radius + self.minor_radius

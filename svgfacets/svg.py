@@ -21,7 +21,8 @@ import numpy as np
 import svgwrite
 
 #: Width (px) of the underlay's stroke; see tests/test_seams.py and the README.
-UNDERLAY_WIDTH = 1.0
+#: ``None`` leaves the underlay out (only for measuring what it buys).
+UNDERLAY_WIDTH: float | None = 0.5
 
 _PIECES = np.array(["M%d %d", "M%d %dz", "l%d %d", "l%d %dz", " %d %d", " %d %dz"])
 _PIECES = np.concatenate([_PIECES, np.char.add("|", _PIECES)])
@@ -152,7 +153,7 @@ def to_svg(picture: Picture) -> str:
                 attributes["stroke_width"] = _number(layer.width * s)
                 attributes["stroke_linejoin"] = "round"
             facets.add(drawing.path(d=layer.d, **attributes))
-        if picture.silhouette and any(layer.width is None for layer in picture.layers):
+        if UNDERLAY_WIDTH and picture.silhouette and any(layer.width is None for layer in picture.layers):
             clip = drawing.defs.add(drawing.clipPath(id="silhouette"))
             clip.add(drawing.path(d=picture.silhouette))
             drawing.add(drawing.use("#facets", stroke_width=_number(UNDERLAY_WIDTH * s),

@@ -36,13 +36,27 @@ class SceneError(ValueError):
 
 
 def facet_budget() -> int:
+    """The facet budget in force: ``SVGFACETS_MAX_FACETS`` or the default."""
     value = os.environ.get("SVGFACETS_MAX_FACETS")
     if value is None:
         return DEFAULT_FACET_BUDGET
     try:
         return int(value)
     except ValueError:
-        raise SceneError("SVGFACETS_MAX_FACETS", f"must be an integer, got {value!r}") from None
+        raise BudgetError(f"the environment variable SVGFACETS_MAX_FACETS must be an integer, got {value!r}") from None
+
+
+class BudgetError(SceneError):
+    """A bad ``SVGFACETS_MAX_FACETS``: not a key of the scene, so no key path."""
+
+    def __init__(self, message: str, file: str | None = None):
+        super().__init__("SVGFACETS_MAX_FACETS", message, file)
+
+    def __str__(self) -> str:
+        return self.message
+
+    def within(self, prefix=None, file=None) -> "SceneError":
+        return self
 
 
 def check_budget(key: str, count: int) -> None:

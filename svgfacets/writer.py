@@ -24,6 +24,8 @@ def check_output(path) -> Path:
     if target.suffix.lower() not in FORMATS:
         raise OutputError(f"{target}: unknown output extension {target.suffix or '(none)'!r} "
                           f"(allowed: {', '.join(FORMATS)})")
+    if target.is_dir():
+        raise OutputError(f"{target}: is a directory")
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
         raise OutputError(f"{target}: directory {str(folder)!r} does not exist")
@@ -47,7 +49,10 @@ def write_output(svg_text: str, path, scale: float = 1.0) -> Path:
     """Write ``svg_text`` to ``path`` as SVG, PNG or PDF, atomically."""
     target = check_output(path)
     payload = encode(svg_text, target.suffix.lower(), scale)
-    write_atomic(target, payload)
+    try:
+        write_atomic(target, payload)
+    except OSError as error:
+        raise OutputError(f"{target}: cannot be written ({error.strerror or error})") from None
     return target
 
 

@@ -1,0 +1,219 @@
+"""Shared test scenes, tolerances and independent references.
+
+The references here share no code with the package's rendering path: a
+numpy polygon rasteriser (point samples and conservative pixel coverage)
+and analytic per-pixel classifications of the seed's figure.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import svgfacets
+from svgfacets.projection import basis
+
+#: A pixel whose colour leaves the range of the facets under it by more than
+#: this many levels in some channel is a seam pixel (the issue's definition).
+SEAM_LEVELS = 4
+
+
+def small_sphere_scene(size=160, meridians=24, parallels=12, **canvas):
+    return svgfacets.Scene(
+        [svgfacets.sphere(meridians=meridians, parallels=parallels)],
+        ground=svgfacets.Ground(),
+        canvas=svgfacets.Canvas(width=size, height=size, **canvas),
+    )
+
+
+# --------------------------------------------------------------------------
+# Polygon rasterisation of convex polygons, whole arrays at once.
+
+def _candidates(polygons, width, height, pad=0):
+    """Every (facet, pixel) pair whose pixel meets the facet's bounding box."""
+    low = np.floor(polygons.min(axis=1)).astype(int) - pad
+    high = np.ceil(polygons.max(axis=1)).astype(int) + pad
+    low = np.clip(low, 0, [width, height])
+    high = np.clip(high, 0, [width, height])
+    span = np.maximum(high - low, 0)
+    counts = span[:, 0] * span[:, 1]
+    facet = np.repeat(np.arange(len(polygons)), counts)
+    offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    px = low[facet, 0] + offset % np.maximum(span[facet, 0], 1)
+    py = low[facet, 1] + offset // np.maximum(span[facet, 0], 1)
+    return facet, px, py
+
+
+def _edge_values(polygons, facet, points):
+    """Edge functions (n_edges, m) of each point against its facet, >= 0 inside."""
+    start = polygons[facet]
+    end = np.roll(polygons, -1, axis=1)[facet]
+    x, y = polygons[..., 0], polygons[..., 1]
+    sign = np.sign((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))[facet]
+    edge = end - start
+    rel = points[:, None, :] - start
+    return sign[:, None] * (edge[..., 0] * rel[..., 1] - edge[..., 1] * rel[..., 0])
+
+
+def point_raster(polygons, colors, width, height, factor=4, background=(0, 0, 0)):
+    """Painter's raster of convex polygons, ``factor`` x ``factor`` point samples a pixel.
+
+    Later polygons win (draw order). Returns ``(rgb (h, w, 3) float averaged
+    over the samples, covered (h, w) int: samples covered by any polygon)``.
+    """
+    big = polygons * factor
+    w, h = width * factor, height * factor
+    winner = np.full(h * w, -1, dtype=np.int64)
+    for chunk in np.array_split(np.arange(len(big)), max(1, len(big) // 4000)):
+        part = big[chunk]
+        facet, px, py = _candidates(part, w, h)
+        points = np.stack([px + 0.5, py + 0.5], axis=1)
+        inside = np.all(_edge_values(part, facet, points) >= 0, axis=1)
+        flat = py[inside] * w + px[inside]
+        np.maximum.at(winner, flat, chunk[facet[inside]])
+    colors = np.asarray(colors, dtype=float)
+    rgb = np.where((winner >= 0)[:, None], colors[np.maximum(winner, 0)], np.asarray(background, float))
+    rgb = rgb.reshape(height, factor, width, factor, 3).mean(axis=(1, 3))
+    covered = (winner >= 0).reshape(height, factor, width, factor).sum(axis=(1, 3))
+    return rgb, covered
+
+
+def coverage_range(polygons, colors, width, height):
+    """Per pixel, the channel-wise min and max colour of the polygons touching it.
+
+    A polygon touches a pixel when it meets the closed pixel square (exact
+    separating-axis test for convex polygons). Pixels touched by none get
+    min = 255, max = 0.
+    """
+    low = np.full((height * width, 3), 255.0)
+    high = np.zeros((height * width, 3))
+    colors = np.asarray(colors, dtype=float)
+    corners = np.array([[0, 0], [1, 0], [0, 1], [1, 1]], dtype=float)
+    for chunk in np.array_split(np.arange(len(polygons)), max(1, len(polygons) // 3000)):
+        part = polygons[chunk]
+        facet, px, py = _candidates(part, width, height)
+        best = None
+        for corner in corners:
+            points = np.stack([px + corner[0], py + corner[1]], axis=1)
+            values = _edge_values(part, facet, points)
+            best = values if best is None else np.maximum(best, values)
+        touch = np.all(best >= -1e-9, axis=1)
+        flat = py[touch] * width + px[touch]
+        np.minimum.at(low, flat, colors[chunk[facet[touch]]])
+        np.maximum.at(high, flat, colors[chunk[facet[touch]]])
+    return low.reshape(height, width, 3), high.reshape(height, width, 3)
+
+
+def erode(mask, steps=1):
+    """Binary erosion by the 3 x 3 square, ``steps`` times (edges count as outside)."""
+    for _ in range(steps):
+        padded = np.pad(mask, 1, constant_values=False)
+        out = np.ones_like(mask)
+        for dy in range(3):
+            for dx in range(3):
+                out &= padded[dy:dy + mask.shape[0], dx:dx + mask.shape[1]]
+        mask = out
+    return mask
+
+
+def seam_pixels(scene, scale=1):
+    """Seam pixels of a scene's cairosvg raster at ``scale``, by the issue's rule.
+
+    Inside the silhouette (every sample covered), beyond its 1 px rim, a
+    pixel is a seam pixel when its colour leaves [min - 4, max + 4] of the
+    colours of the facets touching it in some channel. Returns
+    ``(count, mask, interior pixel count)``.
+    """
+    from svgfacets.render import draw_list
+
+    screen, rgb, _ = draw_list(scene)
+    width, height = scene.canvas.width * scale, scene.canvas.height * scale
+    raster = svgfacets.rasterize(svgfacets.render(scene), scale=scale)[..., :3].astype(float)
+    polygons = screen * scale
+    _, covered = point_raster(polygons, rgb, width, height, factor=4)
+    interior = erode(covered == 16, 1)
+    low, high = coverage_range(polygons, rgb, width, height)
+    outside = np.any((raster < low - SEAM_LEVELS) | (raster > high + SEAM_LEVELS), axis=-1)
+    seams = outside & interior
+    return int(seams.sum()), seams, int(interior.sum())
+
+
+# --------------------------------------------------------------------------
+# Analytic per-pixel reference of a sphere above a ground, with its shadow.
+
+def pixel_rays(scene, view, scale=1):
+    """Pixel centres as world-space lines ``origin + t * eye`` (origin on the screen plane)."""
+    width, height = scene.canvas.width * scale, scene.canvas.height * scale
+    u, v = np.meshgrid((np.arange(width) + 0.5) / scale, (np.arange(height) + 0.5) / scale)
+    right_amount = (u - view.origin[0]) / view.zoom
+    up_amount = -(v - view.origin[1]) / view.zoom
+    return right_amount[..., None] * view.right + up_amount[..., None] * view.up
+
+
+def sphere_figure_classes(scene, view, scale=1):
+    """Analytic class per pixel: 0 background, 1 sphere, 2 lit ground, 3 shadow.
+
+    Also returns the distance (px) of each pixel centre to the nearest class
+    boundary, for excluding a band around edges.
+    """
+    sphere = scene.shapes[0]
+    center, radius = np.asarray(sphere.center), sphere.radius
+    ground = scene.ground
+    eye = view.eye
+    line = pixel_rays(scene, view, scale)
+    rel = line - center
+    along = rel @ eye
+    miss = np.linalg.norm(rel - along[..., None] * eye, axis=-1)      # distance line-centre
+    on_sphere = miss < radius
+    # Point of the ground plane on each pixel's line.
+    t = (ground.z - line[..., 2]) / eye[2]
+    point = line + t[..., None] * eye
+    corners = np.asarray(ground.corners)
+    inside_ground, ground_edge = _inside_convex(point[..., :2], corners)
+    s = np.asarray(scene.light.direction)
+    rel_g = point - center
+    off_axis = np.linalg.norm(rel_g - (rel_g @ s)[..., None] * s, axis=-1)
+    shadowed = (off_axis < radius) & ((rel_g @ s) < 0)
+    classes = np.zeros(on_sphere.shape, dtype=np.int64)
+    classes[inside_ground] = 2
+    classes[inside_ground & shadowed] = 3
+    classes[on_sphere] = 1
+    zoom = view.zoom * scale
+    # Lower bounds of each pixel's distance (px) to each boundary: a ground
+    # vector shrinks on screen by at most sin(alpha) = eye_z, and the
+    # distance to the light's axis changes by at most 1 per unit moved.
+    foreshortening = abs(eye[2])
+    d_sphere = np.abs(miss - radius) * zoom
+    d_shadow = np.abs(off_axis - radius) * zoom * foreshortening
+    d_ground = ground_edge * zoom * foreshortening
+    distance = np.minimum(d_sphere, np.where(on_sphere, np.inf, np.minimum(d_shadow, d_ground)))
+    return classes, distance
+
+
+def _inside_convex(points, corners):
+    """Inside test and distance to the boundary of a convex polygon (ground units)."""
+    start = corners
+    end = np.roll(corners, -1, axis=0)
+    edge = end - start
+    length = np.linalg.norm(edge, axis=1)
+    area = np.sum(start[:, 0] * end[:, 1] - end[:, 0] * start[:, 1])
+    sign = 1.0 if area > 0 else -1.0
+    rel = points[..., None, :] - start
+    signed = sign * (edge[:, 0] * rel[..., 1] - edge[:, 1] * rel[..., 0]) / length
+    return np.all(signed >= 0, axis=-1), np.min(np.abs(signed), axis=-1)
+
+
+def classify_raster(rgb, scene):
+    """Class per pixel of a raster of the sphere figure, by nearest reference colour."""
+    from svgfacets.colors import parse_color
+
+    background = np.array(parse_color(scene.canvas.background), float)
+    ground = np.array(parse_color(scene.ground.color), float)
+    shadow = np.array(parse_color(scene.ground.shadow_color), float)
+    rgb = rgb[..., :3].astype(float)
+    refs = np.stack([background, ground, shadow])
+    distance = np.linalg.norm(rgb[..., None, :] - refs, axis=-1)
+    nearest = np.argmin(distance, axis=-1)
+    exact = np.min(distance, axis=-1) <= 2.0
+    classes = np.where(nearest == 0, 0, np.where(nearest == 1, 2, 3))
+    # Anything that is none of the flat colours is sphere (red ramp).
+    return np.where(exact, classes, 1)
