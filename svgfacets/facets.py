@@ -34,6 +34,8 @@ class Facets:
         parts = list(parts)
         if not parts:
             return Facets(np.zeros((0, 4, 3)), np.zeros(0, np.int64))
+        if len(parts) == 1:
+            return parts[0]
         return Facets(np.concatenate([p.corners for p in parts]),
                       np.concatenate([p.shape for p in parts]))
 

@@ -79,9 +79,15 @@ def rotation(degrees) -> np.ndarray:
 
 
 def place(corners: np.ndarray, center, rotate) -> np.ndarray:
-    """Rotate corners built around the origin, then move them to ``center``."""
-    corners = corners @ rotation(rotate).T if any(rotate) else corners
-    return corners + np.asarray(center, dtype=float)
+    """Rotate corners built around the origin, then move them to ``center``.
+
+    ``corners`` is a fresh array owned by the caller: it may be moved in place.
+    """
+    if any(rotate):
+        corners = corners @ rotation(rotate).T
+    if any(center):
+        corners += np.asarray(center, dtype=float)
+    return corners
 
 
 def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:

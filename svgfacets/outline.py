@@ -36,7 +36,7 @@ def orient(polygons: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return flipped, np.abs(area2)
 
 
-def union(polygons: np.ndarray, groups: np.ndarray | None = None):
+def union(polygons: np.ndarray, groups: np.ndarray | None = None, *, total: bool = False):
     """Boundary loops of the union of each group of polygons.
 
     Parameters
@@ -46,6 +46,9 @@ def union(polygons: np.ndarray, groups: np.ndarray | None = None):
     groups : (m,) int, optional
         Polygons of different groups never cancel each other's edges (one
         group per colour band, say). Default: a single group.
+    total : bool
+        Also return the loops of the union of all groups together (the
+        silhouette of all bands), sharing the work.
 
     Returns
     -------
@@ -55,58 +58,85 @@ def union(polygons: np.ndarray, groups: np.ndarray | None = None):
         Loop ``i`` is ``points[starts[i]:starts[i + 1]]``.
     loop_groups : (L,) int64
         The group of each loop; loops are sorted by group.
+
+    With ``total=True``, a pair ``(per_group, all_groups)`` of such triples.
     """
     m, k, _ = polygons.shape
-    if groups is None:
-        groups = np.zeros(m, dtype=np.int64)
+    groups = np.zeros(m, dtype=np.int64) if groups is None else np.asarray(groups, dtype=np.int64)
     polygons, area2 = orient(polygons)
-    polygons, groups = polygons[area2 > 0], np.asarray(groups)[area2 > 0]
+    polygons, groups = polygons[area2 > 0], groups[area2 > 0]
     if len(polygons) == 0:
-        return np.zeros((0, 2), np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64)
-    # Vertex ids: one per distinct (group, x, y).
-    flat = polygons.reshape(-1, 2)
-    owner = np.repeat(groups, k).astype(np.int64)
-    unique, vertex = _vertex_ids(owner, flat)
+        return (_EMPTY, _EMPTY) if total else _EMPTY
+    # Vertex ids by position; shared by every group.
+    positions, vertex = _vertex_ids(polygons.reshape(-1, 2))
     vertex = vertex.reshape(len(polygons), k)
     start, end = vertex.ravel(), np.roll(vertex, -1, axis=1).ravel()
+    owner = np.repeat(groups, k)
     proper = start != end
-    start, end = start[proper], end[proper]
-    # Cancel opposite edges: net count per undirected edge.
+    start, end, owner = start[proper], end[proper], owner[proper]
+    count = len(positions)
     low, high = np.minimum(start, end), np.maximum(start, end)
     sign = np.where(start < end, 1, -1)
-    key = low * len(unique) + high
-    keys, where = np.unique(key, return_inverse=True)
+    edge = low * count + high
+    per_group = _cancel(owner, edge, sign, positions, count)
+    if not total:
+        return per_group
+    return per_group, _cancel(np.zeros_like(owner), edge, sign, positions, count)
+
+
+_EMPTY = (np.zeros((0, 2), np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64))
+
+
+def _cancel(owner, edge, sign, positions, count):
+    """Net directed edges per (group, undirected edge), chained into loops."""
+    keys, where = _unique_pairs(owner, edge)
     net = np.bincount(where, weights=sign).astype(np.int64)
     keep = net != 0
     keys, net = keys[keep], net[keep]
+    if len(keys) == 0:
+        return _EMPTY
     repeat = np.abs(net)
-    a, b = keys // len(unique), keys % len(unique)
-    a, b = np.repeat(a, repeat), np.repeat(b, repeat)
+    group, pair = np.repeat(keys[:, 0], repeat), np.repeat(keys[:, 1], repeat)
+    a, b = pair // count, pair % count
     forward = np.repeat(net > 0, repeat)
     start, end = np.where(forward, a, b), np.where(forward, b, a)
-    if len(start) == 0:
-        return np.zeros((0, 2), np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64)
-    loops, position = _chain(start, end)
-    edge_group = unique[start, 0]
-    sequence = np.lexsort((position, loops, edge_group))
-    changes = np.flatnonzero(np.diff(loops[sequence])) + 1
-    first = np.concatenate([[0], changes]).astype(np.int64)
-    points = unique[start[sequence], 1:]
-    starts = np.append(first, len(sequence)).astype(np.int64)
-    return points, starts, edge_group[sequence][first]
+    # Ids that also carry the group keep the groups' loops apart.
+    tagged_start, tagged_end = group * count + start, group * count + end
+    loops, steps_left = _chain(tagged_start, tagged_end)
+    # Edges come sorted by group (the keys are group-major), so ordering the
+    # loops by their smallest edge index orders them by group too: each edge
+    # goes to its loop's offset plus its position, with no further sort.
+    lengths = np.bincount(loops, minlength=len(loops))
+    offsets = np.cumsum(lengths) - lengths
+    sequence = np.empty(len(loops), dtype=np.int64)
+    sequence[offsets[loops] + lengths[loops] - 1 - steps_left] = np.arange(len(loops))
+    leaders = np.flatnonzero(lengths)
+    starts = np.append(offsets[leaders], len(loops)).astype(np.int64)
+    return positions[start[sequence]], starts, group[leaders]
 
 
-def _vertex_ids(owner: np.ndarray, flat: np.ndarray):
-    """Distinct (group, x, y) rows and each row's id, through one int64 key."""
-    table = np.stack([owner, flat[:, 0], flat[:, 1]], axis=1)
-    low = table.min(axis=0)
-    span = table.max(axis=0) - low + 1
-    if float(span[0]) * float(span[1]) * float(span[2]) < 2.0 ** 62:
-        shifted = table - low
-        key = (shifted[:, 0] * span[1] + shifted[:, 1]) * span[2] + shifted[:, 2]
-        keys, first, vertex = np.unique(key, return_index=True, return_inverse=True)
-        return table[first], vertex
-    unique, vertex = np.unique(table, axis=0, return_inverse=True)
+def _unique_pairs(first: np.ndarray, second: np.ndarray):
+    """Distinct (first, second) pairs of non-negative ints, and each row's index."""
+    span = int(second.max()) + 1 if len(second) else 1
+    if (int(first.max()) + 1) * float(span) < 2.0 ** 62:
+        key = first * span + second
+        keys, where = np.unique(key, return_inverse=True)
+        return np.stack([keys // span, keys % span], axis=1), where.ravel()
+    keys, where = np.unique(np.stack([first, second], axis=1), axis=0, return_inverse=True)
+    return keys, where.ravel()
+
+
+def _vertex_ids(flat: np.ndarray):
+    """Distinct (x, y) rows and each row's id, through one int64 key."""
+    # Column by column: numpy's axis-0 reduction of an (n, 2) array is ~30x slower.
+    low = np.array([flat[:, 0].min(), flat[:, 1].min()])
+    span = np.array([flat[:, 0].max(), flat[:, 1].max()]) - low + 1
+    if float(span[0]) * float(span[1]) < 2.0 ** 62:
+        shifted = flat - low
+        key = shifted[:, 0] * span[1] + shifted[:, 1]
+        _, first, vertex = np.unique(key, return_index=True, return_inverse=True)
+        return flat[first], vertex.ravel()
+    unique, vertex = np.unique(flat, axis=0, return_inverse=True)
     return unique, vertex.ravel()
 
 
@@ -117,8 +147,8 @@ def _chain(start: np.ndarray, end: np.ndarray):
     closed polygons); pairing the j-th arriving edge with the j-th leaving
     edge, vertex by vertex, gives a successor permutation whose cycles are
     closed loops. Each edge's loop (the smallest edge index in its cycle) and
-    position along it come from pointer doubling, O(e log e), no Python loop
-    over edges.
+    the number of edges after it on the loop come from pointer doubling,
+    O(e log e), no Python loop over edges.
     """
     count = len(start)
     arriving = np.argsort(end, kind="stable")
@@ -144,5 +174,76 @@ def _chain(start: np.ndarray, end: np.ndarray):
     while np.any(nxt != nxt[nxt]):
         steps = steps + steps[nxt]
         nxt = nxt[nxt]
-    # steps = distance to the loop's last edge; the leader has the largest.
-    return label, -steps
+    # steps = edges left to the loop's last edge; the leader has the most.
+    return label, steps
+
+
+def hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull of integer points, counter-clockwise in y-down screen terms.
+
+    Parameters
+    ----------
+    points : (p, 2) int64
+
+    Returns
+    -------
+    (h, 2) int64, the hull's vertices in order, collinear ones dropped.
+
+    The union of the projected facets of a convex shape is its hull, so the
+    silhouette and the shadow of one convex shape need no edge cancellation.
+    Each column of x keeps only its lowest and highest point; then every
+    point that makes a non-convex turn with its neighbours is removed, all
+    at once, until none is left: a removed point is never a hull vertex of
+    the whole set, so the passes converge to the hull (Andrew's chains,
+    without the stack).
+    """
+    points = np.asarray(points, dtype=np.int64)
+    if len(points) < 3:
+        return points
+    x, y = points[:, 0], points[:, 1]
+    left = x.min()
+    width = int(x.max() - left) + 1
+    if width <= 8 * len(points):
+        # Scatter into columns: no sort needed.
+        column = x - left
+        low = np.full(width, np.iinfo(np.int64).max)
+        high = np.full(width, np.iinfo(np.int64).min)
+        np.minimum.at(low, column, y)
+        np.maximum.at(high, column, y)
+        used = np.flatnonzero(high >= low)
+        xs = used + left
+        lows, highs = np.stack([xs, low[used]], axis=1), np.stack([xs, high[used]], axis=1)
+    else:
+        order = np.lexsort((y, x))
+        x, y = x[order], y[order]
+        column_start = np.flatnonzero(np.r_[True, x[1:] != x[:-1]])
+        column_end = np.r_[column_start[1:], len(x)] - 1
+        lows = np.stack([x[column_start], y[column_start]], axis=1)   # smallest y per column
+        highs = np.stack([x[column_end], y[column_end]], axis=1)      # largest y per column
+    top = _convex_chain(lows, sign=1)
+    bottom = _convex_chain(highs, sign=-1)
+    # Left to right along the small-y chain, back along the large-y chain.
+    return _dedupe(np.concatenate([top, bottom[::-1]]))
+
+
+def _convex_chain(chain: np.ndarray, sign: int) -> np.ndarray:
+    """Drop points until every turn along the x-sorted chain bends one way."""
+    while len(chain) > 2:
+        a, b, c = chain[:-2], chain[1:-1], chain[2:]
+        turn = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        bad = sign * turn <= 0
+        if not bad.any():
+            break
+        # A point on or beyond the chord of its neighbours is no hull vertex
+        # of the whole set, whatever else goes in the same pass.
+        keep = np.ones(len(chain), dtype=bool)
+        keep[1:-1] = ~bad
+        chain = chain[keep]
+    return chain
+
+
+def _dedupe(loop: np.ndarray) -> np.ndarray:
+    if len(loop) < 2:
+        return loop
+    keep = np.any(loop != np.roll(loop, 1, axis=0), axis=1)
+    return loop[keep] if keep.any() else loop[:1]

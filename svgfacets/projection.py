@@ -65,8 +65,9 @@ def view(alpha: float, azimuth: float, zoom, origin, points: np.ndarray,
     """
     eye, right, up = basis(alpha, azimuth)
     if zoom is None or origin is None:
-        flat = np.stack([points @ right, -(points @ up)], axis=-1) if len(points) else np.zeros((1, 2))
-        low, high = flat.min(axis=0), flat.max(axis=0)
+        across, down = (points @ right, -(points @ up)) if len(points) else (np.zeros(1), np.zeros(1))
+        low = np.array([across.min(), down.min()])
+        high = np.array([across.max(), down.max()])
         span = np.maximum(high - low, 1e-300)
         if zoom is None:
             room = np.maximum([width - 2 * margin, height - 2 * margin], 1.0)

@@ -69,6 +69,8 @@ def facets_and_normals(scene: Scene, stats: Stats) -> tuple[Facets, np.ndarray]:
     size = max([s.extent() for s in scene.shapes], default=1.0)
     keep = areas > (1e-9 * size) ** 2
     stats.facets, stats.dropped = len(facets), int((~keep).sum())
+    if stats.dropped == 0:
+        return facets, normals
     return facets.take(keep), normals[keep]
 
 
@@ -95,8 +97,19 @@ def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
     polygons = cast_shadow(facets.corners, normals, two_sided, scene.light.direction, ground.z)
     if len(polygons) == 0:
         return None
-    points, starts, _ = outline.union(grid(camera.project(polygons), _scale(scene)))
-    return Layer(path_data(points, starts), hex_color_of(ground.shadow_color))
+    screen = grid(camera.project(polygons), _scale(scene))
+    if one_convex_shape(scene):
+        # The shadow of a convex body is convex: the hull of its corners' shadows.
+        loop = outline.hull(screen.reshape(-1, 2))
+        d = path_data(loop, np.array([0, len(loop)]))
+    else:
+        d = path_data(*outline.union(screen)[:2])
+    return Layer(d, hex_color_of(ground.shadow_color))
+
+
+def one_convex_shape(scene: Scene) -> bool:
+    """True for a scene of one closed convex shape: culling alone orders it."""
+    return len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed
 
 
 def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
@@ -111,18 +124,17 @@ def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
     styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
     wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
     order, stats.order = drawing_order(scene, facets, camera)
-    if stats.order.startswith("cull"):
-        layers = (wire_edges(screen, ramps[0]) if wire.any() else bands(screen, indices, ramps[0]))
+    silhouette, layers = "", []
+    if stats.order.startswith("cull") and wire.any():
+        layers = wire_edges(screen, ramps[0])
+    elif stats.order.startswith("cull"):
+        layers, silhouette = bands(screen, indices, ramps[0])
     elif len(facets):
         layers = runs(screen[order], indices[order], facets.shape[order], wire[order], ramps,
                       scene.canvas.background)
-    else:
-        layers = []
-    silhouette = ""
-    shaded = ~wire
-    if shaded.any():
-        points, starts, _ = outline.union(screen[shaded])
-        silhouette = path_data(points, starts)
+        shaded = ~wire
+        if shaded.any():
+            silhouette = path_data(*outline.union(screen[shaded])[:2])
     stats.drawn, stats.paths = len(facets), len(layers)
     description = scene.canvas.description or (
         f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled; "
@@ -138,7 +150,7 @@ def drawing_order(scene, facets, camera) -> tuple[np.ndarray, str]:
     overlap); anything else is sorted by the painter's rule on the mean
     depth of each facet's corners.
     """
-    if len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed:
+    if one_convex_shape(scene):
         return np.arange(len(facets)), "cull (one closed convex shape)"
     return painter(camera.depth(facets.corners).mean(axis=1)), "painter"
 
@@ -158,12 +170,12 @@ def draw_list(scene: Scene):
             facets.shape[order])
 
 
-def bands(screen, indices, ramp) -> list[Layer]:
+def bands(screen, indices, ramp) -> tuple[list[Layer], str]:
     """One path per colour: the outline of all facets of that ramp index.
 
     Used when order does not matter (the visible facets of one closed convex
     shape never overlap): same-coloured neighbours merge, so inner edges
-    vanish from the file and from the raster.
+    vanish from the file and from the raster. Also returns the silhouette.
     """
     values, group = np.unique(-indices, return_inverse=True)
     # Brightest first: the underlay's strokes of darker bands then lie over
@@ -172,7 +184,9 @@ def bands(screen, indices, ramp) -> list[Layer]:
     points, starts, loop_group = outline.union(screen, group)
     data = grouped_path_data(points, starts, loop_group, len(values))
     colors = _hex_table(ramp)[-values]
-    return [Layer(d, c, c) for d, c in zip(data, colors) if d]
+    # The bands of one convex shape cover its projection: their hull.
+    silhouette = outline.hull(screen.reshape(-1, 2))
+    return [Layer(d, c, c) for d, c in zip(data, colors) if d], path_data(silhouette, [0, len(silhouette)])
 
 
 def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
@@ -189,8 +203,9 @@ def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
     points, starts, loop_run = outline.union(screen, run)
     data = grouped_path_data(points, starts, loop_run, int(run[-1]) + 1)
     first = np.flatnonzero(new)
-    fills = [hex_color(c) for c in ramps[shape[first], indices[first]]]
-    lines = [hex_color(c) for c in ramps[shape[first], 205]]
+    tables = np.stack([_hex_table(r) for r in ramps])
+    fills = tables[shape[first], indices[first]].tolist()
+    lines = tables[shape[first], 205].tolist()
     back = hex_color_of(background)
     layers = []
     for d, fill, line, is_wire in zip(data, fills, lines, wire[first].tolist()):

@@ -113,14 +113,16 @@ class Sphere(Shape):
             [ring * np.cos(lon)[:, None], ring * np.sin(lon)[:, None],
              np.broadcast_to(np.sin(lat)[None, :], (self.meridians, lat.size))], axis=-1)
         east = np.roll(grid, -1, axis=0)          # seed: point (k + NN + 1) % NNN
-        quads = np.stack([grid[:, :-1], east[:, :-1], east[:, 1:], grid[:, 1:]], axis=2)
-        north = np.broadcast_to([0.0, 0.0, self.radius], (self.meridians, 3))
-        south = -north
+        count, bands = self.meridians, self.parallels
+        corners = np.empty((count * (bands + 2), 4, 3))
+        quads = corners[: count * bands].reshape(count, bands, 4, 3)
+        quads[:, :, 0], quads[:, :, 1] = grid[:, :-1], east[:, :-1]
+        quads[:, :, 2], quads[:, :, 3] = east[:, 1:], grid[:, 1:]
         # seed: the last point of a meridian starts a triangle closing on the north
         # pole; the seed's listing leaves the south cap open, we close it.
-        top = np.stack([grid[:, -1], east[:, -1], north, north], axis=1)
-        bottom = np.stack([east[:, 0], grid[:, 0], south, south], axis=1)
-        corners = np.concatenate([quads.reshape(-1, 4, 3), top, bottom])
+        top, bottom = corners[count * bands: count * (bands + 1)], corners[count * (bands + 1):]
+        top[:, 0], top[:, 1], top[:, 2:] = grid[:, -1], east[:, -1], [0.0, 0.0, self.radius]
+        bottom[:, 0], bottom[:, 1], bottom[:, 2:] = east[:, 0], grid[:, 0], [0.0, 0.0, -self.radius]
         return place(corners, self.center, self.rotate)
 
 
