@@ -217,3 +217,37 @@ def classify_raster(rgb, scene):
     classes = np.where(nearest == 0, 0, np.where(nearest == 1, 2, 3))
     # Anything that is none of the flat colours is sphere (red ramp).
     return np.where(exact, classes, 1)
+
+
+# --------------------------------------------------------------------------
+# Reading svgfacets' own path data back (M, l, z with integers).
+
+def parse_path(d):
+    """Loops of a path written as ``M x y l dx dy dx dy ... z``: list of (k, 2) int arrays."""
+    import re
+
+    loops = []
+    for part in re.findall(r"M[^M]*", d):
+        numbers = [int(v) for v in re.findall(r"-?\d+", part)]
+        values = np.array(numbers, dtype=np.int64).reshape(-1, 2)
+        loops.append(np.cumsum(values, axis=0))
+    return loops
+
+
+def loop_area(loop):
+    x, y = loop[:, 0].astype(float), loop[:, 1].astype(float)
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def point_segment_distance(points, loop):
+    """Distance from each point (m, 2) to the closed polyline ``loop`` (k, 2)."""
+    a = loop.astype(float)
+    b = np.roll(a, -1, axis=0)
+    best = np.full(len(points), np.inf)
+    for chunk in np.array_split(np.arange(len(points)), max(1, len(points) // 2000)):
+        p = points[chunk][:, None, :]
+        ab = b - a
+        t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-12), 0, 1)
+        nearest = a + t[..., None] * ab
+        best[chunk] = np.min(np.linalg.norm(p - nearest, axis=-1), axis=1)
+    return best
