@@ -81,13 +81,14 @@ def rotation(degrees) -> np.ndarray:
 def place(corners: np.ndarray, center, rotate) -> np.ndarray:
     """Rotate corners built around the origin, then move them to ``center``.
 
-    ``corners`` is a fresh array owned by the caller: it may be moved in place.
+    Returns a new array, or ``corners`` itself when there is nothing to do.
     """
-    if any(rotate):
-        corners = corners @ rotation(rotate).T
+    moved = corners @ rotation(rotate).T if any(rotate) else corners
     if any(center):
-        corners += np.asarray(center, dtype=float)
-    return corners
+        if moved is corners:
+            return corners + np.asarray(center, dtype=float)
+        moved += np.asarray(center, dtype=float)     # our own fresh array
+    return moved
 
 
 def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:

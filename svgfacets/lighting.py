@@ -34,15 +34,25 @@ def shade(normals: np.ndarray, light, eye: np.ndarray) -> np.ndarray:
     s = np.asarray(light.direction, dtype=float)
     cosine = normals @ s
     if light.unlit == "ambient":
-        index = np.trunc(light.ambient + light.diffuse * np.maximum(cosine, 0.0))
+        index = _trunc(light.ambient + light.diffuse * np.maximum(cosine, 0.0))
     else:
-        index = np.trunc(light.ambient + light.diffuse * cosine)
+        index = _trunc(light.ambient + light.diffuse * cosine)
     reflected = 2 * cosine[:, None] * normals - s
     mirror = reflected @ eye
     threshold = light.specular_threshold
     gain = light.specular_gain / max(1.0 - threshold, 1e-12)
     lit = (cosine > 0) & (mirror > threshold) & (index >= light.background_index)
-    index = np.where(lit, np.trunc(index + (mirror - threshold) * gain), index)
+    index = np.where(lit, _trunc(index + (mirror - threshold) * gain), index)
     if light.unlit == "background":
         index = np.where(index < light.background_index, light.background_index, index)
     return np.clip(index, 0, 255).astype(np.int64)
+
+
+def _trunc(values: np.ndarray) -> np.ndarray:
+    """The C cast to int (truncation), read on values rounded to 1e-9.
+
+    An index that is whole in exact arithmetic (25 + 180 * 0, or a full
+    highlight at R . O = 1) often lands a hair below in floating point;
+    rounding first keeps it on its level instead of one below.
+    """
+    return np.trunc(np.round(values, 9))

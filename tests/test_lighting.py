@@ -196,9 +196,6 @@ def test_background_rule():
     assert shade(normals[[0, 3]], dim, SEED_EYE).tolist() == [5, 8]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "lighting.py: at R = O exactly the increment (R.O - 0.92) * 55 / 0.08 is 55, but R.O comes "
-    "out as 1 - 1e-16 and the truncation of 54.9999... drops it to 54: index 252 instead of 253"))
 def test_specular_at_the_exact_bisector_adds_the_full_gain():
     # N bisects S and O: the reflected ray R = 2 (S.N) N - S is O itself, R.O = 1.
     s = np.array(SEED_LIGHT.direction)

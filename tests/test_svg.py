@@ -1,0 +1,240 @@
+"""svg.py: path data round trips through an independent parser; the document is safe XML.
+
+References: a small parser for the ``M x y`` / ``l dx dy ...`` / ``z`` path
+syntax written here, ``xml.etree`` for the document, and the loops given.
+"""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from svgfacets import svg
+from svgfacets.svg import Layer, Picture, grouped_path_data, path_data, polygons_data, to_svg
+
+FEW = settings(max_examples=50, deadline=None)
+NS = "{http://www.w3.org/2000/svg}"
+XLINK = "{http://www.w3.org/1999/xlink}href"
+
+
+# --------------------------------------------------------------------------
+# A path-data parser of our own
+
+TOKEN = re.compile(r"[Mlz]|-?\d+|\s+|(.)")
+
+
+def parse_path(d):
+    """'M x y l dx dy dx dy ... z M ...' with integers -> (loops, closed flags).
+
+    Stricter than SVG: a coordinate pair after ``M`` must be followed by a
+    command (svgfacets never relies on implicit line-tos), and only ``l``
+    takes several pairs.
+    """
+    tokens = []
+    for match in TOKEN.finditer(d):
+        if match.group(1) is not None:
+            raise AssertionError(f"unexpected character {match.group(1)!r} in {d!r}")
+        if not match.group(0).isspace():
+            tokens.append(match.group(0))
+    loops, closed = [], []
+    i, command, current = 0, None, None
+    while i < len(tokens):
+        t = tokens[i]
+        if t in ("M", "l", "z"):
+            i += 1
+            if t == "z":
+                assert loops and not closed[-1], d
+                closed[-1] = True
+            command = t
+            continue
+        x, y = int(tokens[i]), int(tokens[i + 1])
+        i += 2
+        if command == "M":
+            current = [x, y]
+            loops.append([list(current)])
+            closed.append(False)
+            command = None                    # one pair per M
+        elif command == "l":
+            assert not closed[-1], d
+            current = [current[0] + x, current[1] + y]
+            loops[-1].append(list(current))
+        else:
+            raise AssertionError(f"coordinates without a command in {d!r}")
+    return loops, closed
+
+
+def without_repeats(loop):
+    out = [loop[0]]
+    for p in loop[1:]:
+        if p != out[-1]:
+            out.append(p)
+    return out
+
+
+def pack(loops):
+    points = np.array([p for loop in loops for p in loop], dtype=np.int64).reshape(-1, 2)
+    starts = np.cumsum([0] + [len(loop) for loop in loops]).astype(np.int64)
+    return points, starts
+
+
+def test_parser_on_the_docstring_example():
+    assert parse_path("M10 20l20 0 0-15z") == ([[[10, 20], [30, 20], [30, 5]]], [True])
+    assert parse_path("M-5-3l7 5") == ([[[-5, -3], [2, 2]]], [False])
+
+
+coordinate = st.integers(-3, 3) | st.integers(-10 ** 6, 10 ** 6)
+loop = st.lists(st.lists(coordinate, min_size=2, max_size=2), min_size=1, max_size=7)
+
+
+@FEW
+@given(st.lists(loop, min_size=1, max_size=6), st.booleans())
+def test_path_data_round_trip(loops, closed):
+    points, starts = pack(loops)
+    d = path_data(points, starts, closed=closed)
+    assert "." not in d and "\n" not in d
+    parsed, flags = parse_path(d)
+    assert parsed == [without_repeats(l) for l in loops]
+    assert flags == [closed] * len(loops)
+    # Every subpath starts with an absolute M, then relative l only.
+    assert d.count("M") == len(loops)
+    assert "L" not in d and "m" not in d
+
+
+def test_path_data_drops_repeated_consecutive_vertices_only():
+    loops = [[[0, 0], [0, 0], [5, 0], [5, 0], [5, 5], [0, 0]]]     # last == first is kept
+    parsed, _ = parse_path(path_data(*pack(loops)))
+    assert parsed == [[[0, 0], [5, 0], [5, 5], [0, 0]]]
+
+
+@FEW
+@given(st.lists(st.tuples(st.integers(0, 5), loop), min_size=1, max_size=8), st.integers(0, 3))
+def test_grouped_path_data_splits_per_group(tagged, extra):
+    tagged = sorted(tagged, key=lambda t: t[0])           # loops sorted by group
+    count = max(g for g, _ in tagged) + 1 + extra
+    loops = [l for _, l in tagged]
+    groups = np.array([g for g, _ in tagged], dtype=np.int64)
+    data = grouped_path_data(*pack(loops), groups, count)
+    assert len(data) == count
+    for g in range(count):
+        mine = [without_repeats(l) for gg, l in tagged if gg == g]
+        if not mine:
+            assert data[g] == ""
+        else:
+            assert parse_path(data[g]) == (mine, [True] * len(mine))
+
+
+def test_grouped_path_data_empty_input():
+    assert grouped_path_data(np.zeros((0, 2), np.int64), np.zeros(1, np.int64),
+                             np.zeros(0, np.int64), 3) == ["", "", ""]
+
+
+def test_polygons_data_one_closed_subpath_each():
+    polygons = np.array([[[0, 0], [4, 0], [4, 4], [0, 4]], [[10, 10], [12, 10], [11, 13], [11, 13]]])
+    parsed, flags = parse_path(polygons_data(polygons))
+    assert parsed == [[[0, 0], [4, 0], [4, 4], [0, 4]], [[10, 10], [12, 10], [11, 13]]]
+    assert flags == [True, True]
+
+
+# --------------------------------------------------------------------------
+# The document
+
+def picture(title="svgfacets", description="a test", layers=None, silhouette="M0 0l100 0 0 100z",
+            scale=10, shadow=True):
+    if layers is None:
+        layers = [Layer("M0 0l100 0 0 100z", "#ff0000", "#ff0000"),
+                  Layer("M0 0l50 0 0 50z", "#cc0000", "#cc0000"),
+                  Layer("M5 5l10 0", "#140000", "#ff0000", width=1.0)]
+    return Picture(width=120, height=80, scale=scale, background="#140000", title=title,
+                   description=description,
+                   ground=Layer("M0 700l1200 0 0 100-1200 0z", "#00a000"),
+                   shadow=Layer("M10 710l100 0 0 50z", "#004000") if shadow else None,
+                   silhouette=silhouette, layers=layers)
+
+
+def parse(text):
+    root = ET.fromstring(text.encode("utf-8"))
+    assert root.tag == f"{NS}svg"
+    return root
+
+
+@pytest.mark.parametrize("scale", [1, 10, 1000])
+def test_document_structure(scale):
+    root = parse(to_svg(picture(scale=scale)))
+    assert [float(v) for v in re.split(r"[\s,]+", root.get("viewBox").strip())] == [0, 0, 120 * scale, 80 * scale]
+    for key, value in (("width", 120), ("height", 80)):
+        assert re.fullmatch(rf"{value}(px)?", root.get(key)), root.get(key)
+    assert root.find(f"{NS}title").text == "svgfacets"
+    assert root.find(f"{NS}desc").text == "a test"
+    # Background rectangle covers the viewBox.
+    rect = root.find(f"{NS}rect")
+    assert (float(rect.get("width")), float(rect.get("height"))) == (120 * scale, 80 * scale)
+    assert rect.get("fill") == "#140000"
+    # Path data is written as given.
+    ds = [p.get("d") for p in root.iter(f"{NS}path")]
+    for layer in picture().layers:
+        assert layer.d in ds
+    # A wireframe layer's own stroke width is in viewBox units.
+    wire = [p for p in root.iter(f"{NS}path") if p.get("d") == "M5 5l10 0"][0]
+    assert float(wire.get("stroke-width")) == pytest.approx(1.0 * scale)
+    # Facets are defined once and drawn by <use>: an underlay clipped to the silhouette, then exact.
+    uses = list(root.iter(f"{NS}use"))
+    assert [u.get(XLINK) or u.get("href") for u in uses] == ["#facets", "#facets"]
+    assert uses[0].get("clip-path") == "url(#silhouette)"
+    assert float(uses[1].get("stroke-width")) == 0
+
+
+def test_no_underlay_without_silhouette_or_when_disabled(monkeypatch):
+    root = parse(to_svg(picture(silhouette="")))
+    assert len(list(root.iter(f"{NS}use"))) == 1
+    monkeypatch.setattr(svg, "UNDERLAY_WIDTH", None)
+    root = parse(to_svg(picture()))
+    assert len(list(root.iter(f"{NS}use"))) == 1
+    assert not [c for c in root.iter(f"{NS}clipPath") if c.get("id") == "silhouette"]
+
+
+def test_shadow_is_clipped_to_the_ground():
+    root = parse(to_svg(picture()))
+    shadow = [p for p in root.iter(f"{NS}path") if p.get("fill") == "#004000"]
+    assert len(shadow) == 1 and shadow[0].get("clip-path") == "url(#ground)"
+    clip = [c for c in root.iter(f"{NS}clipPath") if c.get("id") == "ground"]
+    assert clip and clip[0].find(f"{NS}path").get("d") == picture().ground.d
+    assert not any(p.get("fill") == "#004000" for p in parse(to_svg(picture(shadow=False))).iter(f"{NS}path"))
+
+
+@pytest.mark.parametrize("evil", [
+    "</title><script>alert(1)</script>",
+    "<script xmlns='http://www.w3.org/2000/svg'>alert(1)</script>",
+    "a & b < c > d \" ' ]]>",
+])
+def test_title_and_description_are_escaped(evil):
+    text = to_svg(picture(title=evil, description=evil))
+    root = parse(text)
+    assert root.find(f"{NS}title").text == evil
+    assert root.find(f"{NS}desc").text == evil
+    assert not [e for e in root.iter() if e.tag.split("}")[-1] == "script"]
+    assert "<script" not in text
+
+
+def test_no_external_references():
+    text = to_svg(picture())
+    root = parse(text)
+    for element in root.iter():
+        for name, value in element.attrib.items():
+            if name.endswith("href"):
+                assert value.startswith("#"), (name, value)
+            if "url(" in value:
+                assert re.fullmatch(r"url\(#[\w-]+\)", value), value
+    without_namespaces = re.sub(r'\sxmlns(:\w+)?="[^"]*"', "", text)
+    assert "http" not in without_namespaces
+    assert "<image" not in text and "<style" not in text and "@import" not in text
+
+
+def test_identical_pictures_give_identical_bytes():
+    a, b = to_svg(picture()), to_svg(picture())
+    assert a.encode("utf-8") == b.encode("utf-8")
+    assert to_svg(picture(title="other")) != a
