@@ -127,7 +127,7 @@ def visible_geometry(scene):
     visible = cull(normals, camera.eye, closed)
     indices = shade(normals, scene.light, camera.eye)[visible]
     screen = camera.project(facets.corners[visible])           # (m, 4, 2) float px
-    ramp = scene.shapes[0].colors()
+    ramp = scene.shapes[0].palette(scene.light)
     fills = [hex_color(c) for c in ramp[indices]]
     return screen, fills, facets, normals, camera
 

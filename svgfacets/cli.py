@@ -42,6 +42,15 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--scale", type=float, default=1.0, help="PNG pixels per SVG px (default 1)")
     run.add_argument("-v", "--verbose", action="store_true", help="print what the render did")
     run.add_argument("--debug", action="store_true", help="show tracebacks")
+    anim = commands.add_parser("animate", help="render a scene's [animation] as an animated SVG",
+                               description="Render the frames of SCENE.toml's [animation] table in "
+                                           "parallel, as one animated SVG (-o) and/or numbered SVG "
+                                           "frames (--frames DIR).")
+    anim.add_argument("scene", help="a TOML scene file with an [animation] table")
+    anim.add_argument("-o", "--output", help="the animated SVG")
+    anim.add_argument("--frames", metavar="DIR", help="also write frame-000.svg, frame-001.svg, ... here")
+    anim.add_argument("--workers", type=int, default=None, help="processes (default: one per core)")
+    anim.add_argument("--debug", action="store_true", help="show tracebacks")
     gallery = commands.add_parser("gallery", help="regenerate every gallery figure",
                                   description="Render every gallery scene to SVG and a PNG preview.")
     gallery.add_argument("-o", "--output", default="gallery", help="output directory (default: gallery)")
@@ -57,6 +66,8 @@ def main(argv=None) -> int:
     try:
         if args.command == "render":
             return render_command(args)
+        if args.command == "animate":
+            return animate_command(args)
         return gallery_command(args)
     except (SceneError, OutputError) as error:
         if args.debug:
@@ -88,6 +99,25 @@ def render_command(args) -> int:
     return 0
 
 
+def animate_command(args) -> int:
+    from .animation import animate, progress_bar
+
+    if args.output is None and args.frames is None:
+        raise OutputError("animate: give -o OUT.svg and/or --frames DIR")
+    if args.output is not None and Path(args.output).suffix.lower() != ".svg":
+        raise OutputError(f"{args.output}: an animation is written as .svg")
+    if args.workers is not None and args.workers < 1:
+        raise OutputError(f"--workers: must be >= 1, got {args.workers}")
+    scene = load_scene(args.scene)
+    if scene.animation is None:
+        raise SceneError("animation", "the scene has no [animation] table", args.scene)
+    try:
+        animate(scene, args.output, args.frames, workers=args.workers, progress=progress_bar)
+    except SceneError as error:
+        raise SceneError(error.key, error.message, args.scene) from None
+    return 0
+
+
 def gallery_command(args) -> int:
     scenes = gallery_scenes()
     if not scenes:
@@ -100,7 +130,14 @@ def gallery_command(args) -> int:
         started = time.perf_counter()
         print(f"[{number}/{len(scenes)}] {path.stem} ...", end="", file=sys.stderr, flush=True)
         scene = load_scene(path)
-        text = render(scene, folder / f"{path.stem}.svg")
-        write_output(text, folder / f"{path.stem}.png")
+        if scene.animation is not None:
+            # An animation: the playing SVG, and a strip of frames as the preview.
+            from .animation import animate, strip
+            frames = []
+            text = animate(scene, folder / f"{path.stem}.svg", frames_out=frames)
+            write_output(strip(frames, title=scene.canvas.title), folder / f"{path.stem}.png")
+        else:
+            text = render(scene, folder / f"{path.stem}.svg")
+            write_output(text, folder / f"{path.stem}.png")
         print(f" {len(text.encode()):,} bytes, {time.perf_counter() - started:.2f} s", file=sys.stderr)
     return 0

@@ -37,3 +37,66 @@ def painter(depths: np.ndarray) -> np.ndarray:
     the seed's O(n^2) exchange sort on distinct keys (tests/test_ordering.py).
     """
     return np.lexsort((np.arange(len(depths)), -depths))
+
+
+#: Candidate pairs examined at most by :func:`overlapping`; beyond that every
+#: facet is taken to overlap (the painter's order is then kept for all).
+PAIR_BUDGET = 4_000_000
+
+
+def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
+    """Facets whose projection overlaps another's interior, ``(n,) bool``.
+
+    Parameters
+    ----------
+    screen : (n, k, 2) float or int
+        Projected facets (convex, or taken by their convex hull).
+    slack : float
+        Overlaps thinner than this (screen units) are contacts, not overlaps:
+        neighbours sharing an edge never count.
+
+    A facet that overlaps nothing can be drawn at any time without changing
+    the picture, so the painter's order is only needed for the others.
+    Candidates come from a sweep over x intervals, then y intervals; each
+    pair is settled by the separating-axis test on both facets' edge
+    normals. Exact for convex facets, conservative otherwise.
+    """
+    n = len(screen)
+    hits = np.zeros(n, dtype=bool)
+    if n < 2:
+        return hits
+    points = screen.astype(np.float64)
+    low_x, high_x = points[..., 0].min(axis=1), points[..., 0].max(axis=1)
+    low_y, high_y = points[..., 1].min(axis=1), points[..., 1].max(axis=1)
+    order = np.argsort(low_x, kind="stable")
+    sorted_low = low_x[order]
+    # For each facet (in x order), the later facets whose x interval starts
+    # before this one's ends.
+    reach = np.searchsorted(sorted_low, high_x[order] - slack, side="left")
+    counts = np.maximum(reach - np.arange(n) - 1, 0)
+    if counts.sum() > PAIR_BUDGET:
+        return np.ones(n, dtype=bool)
+    first = np.repeat(np.arange(n), counts)
+    second = first + 1 + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts))
+    a, b = order[first], order[second]
+    near = (low_y[a] < high_y[b] - slack) & (low_y[b] < high_y[a] - slack)
+    a, b = a[near], b[near]
+    if len(a) == 0:
+        return hits
+    together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
+    hits[a[together]] = True
+    hits[b[together]] = True
+    return hits
+
+
+def _separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:
+    """Pairs split by an edge normal of ``first``: (m,) bool."""
+    edges = np.roll(first, -1, axis=1) - first                   # (m, k, 2)
+    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
+    length = np.linalg.norm(normals, axis=-1)
+    usable = length > 0
+    normals = normals / np.where(usable, length, 1.0)[..., None]
+    own = np.einsum("mkd,mjd->mkj", normals, first)               # (m, edges, corners)
+    other = np.einsum("mkd,mjd->mkj", normals, second)
+    apart = (own.max(axis=2) <= other.min(axis=2) + slack) | (other.max(axis=2) <= own.min(axis=2) + slack)
+    return np.any(apart & usable, axis=1)

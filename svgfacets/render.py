@@ -11,7 +11,7 @@ from .colors import hex_color
 from .facets import Facets, tessellate
 from .geometry import unit_normals
 from .lighting import shade
-from .ordering import cull, painter
+from .ordering import cull, overlapping, painter
 from .projection import View, view
 from .scene import Scene
 from .shadow import cast_shadow
@@ -120,7 +120,7 @@ def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
         g = grid(camera.project(scene.ground.polygon()), scale)
         ground = Layer(polygons_data(g[None]), hex_color_of(scene.ground.color))
     screen = grid(camera.project(facets.corners), scale)
-    ramps = np.stack([s.colors() for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
+    ramps = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
     wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
     order, stats.order = drawing_order(scene, facets, camera)
@@ -128,10 +128,20 @@ def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
     if stats.order.startswith("cull") and wire.any():
         layers = wire_edges(screen, ramps[0])
     elif stats.order.startswith("cull"):
-        layers, silhouette = bands(screen, indices, ramps[0])
+        layers = bands(screen, facets.shape, indices, ramps)
+        # The bands of one convex shape cover its projection: their hull.
+        loop = outline.hull(screen.reshape(-1, 2))
+        silhouette = path_data(loop, [0, len(loop)])
     elif len(facets):
-        layers = runs(screen[order], indices[order], facets.shape[order], wire[order], ramps,
-                      scene.canvas.background)
+        # Facets that overlap no other facet can be drawn at any time: they
+        # merge into colour bands; the rest keep the order, back to front.
+        free = ~overlapping(screen) & ~wire
+        stats.order += f" ({int((~free).sum())} of {len(free)} facets overlap others)"
+        layers = bands(screen[free], facets.shape[free], indices[free], ramps)
+        kept = order[~free[order]]
+        if len(kept):
+            layers += runs(screen[kept], indices[kept], facets.shape[kept], wire[kept], ramps,
+                           scene.canvas.background)
         shaded = ~wire
         if shaded.any():
             silhouette = path_data(*outline.union(screen[shaded])[:2])
@@ -150,7 +160,9 @@ def drawing_order(scene, facets, camera) -> tuple[np.ndarray, str]:
     overlap); anything else is sorted by the painter's rule on the mean
     depth of each facet's corners.
     """
-    if one_convex_shape(scene):
+    if scene.order == "given":
+        return np.arange(len(facets)), "given (the facets' own order)"
+    if scene.order == "auto" and one_convex_shape(scene):
         return np.arange(len(facets)), "cull (one closed convex shape)"
     return painter(camera.depth(facets.corners).mean(axis=1)), "painter"
 
@@ -158,35 +170,36 @@ def drawing_order(scene, facets, camera) -> tuple[np.ndarray, str]:
 def draw_list(scene: Scene):
     """The visible facets as drawn: screen polygons (px) and colours, in order.
 
-    Returns ``(screen (n, 4, 2) float, rgb (n, 3) uint8, shape (n,) int)``;
-    the tests rasterise this independently of the SVG.
+    Returns ``(screen (n, 4, 2) float, rgb (n, 3) uint8, shape (n,) int,
+    depth (n, 4) float)``; the tests rasterise this independently of the SVG.
     """
     facets, normals, two_sided, indices, camera = lit_facets(scene, Stats())
     visible = cull(normals, camera.eye, ~two_sided)
     facets, indices = facets.take(visible), indices[visible]
     order, _ = drawing_order(scene, facets, camera)
-    ramps = np.stack([s.colors() for s in scene.shapes])
+    ramps = np.stack([s.palette(scene.light) for s in scene.shapes])
     return (camera.project(facets.corners)[order], ramps[facets.shape, indices][order],
-            facets.shape[order])
+            facets.shape[order], camera.depth(facets.corners)[order])
 
 
-def bands(screen, indices, ramp) -> tuple[list[Layer], str]:
-    """One path per colour: the outline of all facets of that ramp index.
+def bands(screen, shape, indices, ramps) -> list[Layer]:
+    """One path per colour: the outline of all facets of one shape and ramp index.
 
-    Used when order does not matter (the visible facets of one closed convex
-    shape never overlap): same-coloured neighbours merge, so inner edges
-    vanish from the file and from the raster. Also returns the silhouette.
+    For facets whose drawing order does not matter (the visible facets of
+    one closed convex shape, or facets that overlap nothing): same-coloured
+    neighbours merge, so inner edges vanish from the file and the raster.
     """
-    values, group = np.unique(-indices, return_inverse=True)
+    if len(screen) == 0:
+        return []
     # Brightest first: the underlay's strokes of darker bands then lie over
     # brighter ones, never the reverse (measured: fewer out-of-range pixels
     # where narrow specular bands crowd together, tests/test_seams.py).
+    values, group = np.unique((255 - indices) * len(ramps) + shape, return_inverse=True)
     points, starts, loop_group = outline.union(screen, group)
     data = grouped_path_data(points, starts, loop_group, len(values))
-    colors = _hex_table(ramp)[-values]
-    # The bands of one convex shape cover its projection: their hull.
-    silhouette = outline.hull(screen.reshape(-1, 2))
-    return [Layer(d, c, c) for d, c in zip(data, colors) if d], path_data(silhouette, [0, len(silhouette)])
+    tables = np.stack([_hex_table(r) for r in ramps])
+    colors = tables[values % len(ramps), 255 - values // len(ramps)].tolist()
+    return [Layer(d, c, c) for d, c in zip(data, colors) if d]
 
 
 def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:

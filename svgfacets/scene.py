@@ -18,6 +18,11 @@ from .validate import SceneError, check_budget, choice, number, text, unknown_ke
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
+#: Drawing orders: "auto" (culling alone for one closed convex shape, else
+#: the painter's sort), "painter" (always sort), "given" (the facets' own
+#: order, e.g. the pyramids' recursion).
+ORDERS = ("auto", "painter", "given")
+
 
 def _set(obj, name, value):
     object.__setattr__(obj, name, value)
@@ -154,6 +159,8 @@ class Scene:
     camera: Camera = field(default_factory=Camera)
     light: Light = field(default_factory=Light)
     ground: Ground | None = None
+    order: str = "auto"
+    animation: object = None
 
     def __post_init__(self):
         shapes = tuple(self.shapes) if not isinstance(self.shapes, Shape) else (self.shapes,)
@@ -167,6 +174,10 @@ class Scene:
                 raise SceneError(name, f"must be a {cls.__name__}")
         if self.ground is not None and not isinstance(self.ground, Ground):
             raise SceneError("ground", "must be a Ground or None")
+        choice(self.order, "order", ORDERS)
+        from .animation import Animation
+        if self.animation is not None and not isinstance(self.animation, Animation):
+            raise SceneError("animation", "must be an Animation or None")
 
     def replace(self, **changes) -> "Scene":
         return replace(self, **changes)
@@ -208,7 +219,7 @@ def load_scene(path) -> Scene:
 def scene_from_dict(data: dict, file: str | None = None) -> Scene:
     """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries)."""
     try:
-        unknown_keys(data, list(TABLES) + ["shape"], "")
+        unknown_keys(data, list(TABLES) + ["shape", "order", "animation"], "")
         parts = {}
         for name, cls in TABLES.items():
             if name not in data:
@@ -238,6 +249,18 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
                 shapes.append(make(kind, params))
             except SceneError as error:
                 raise error.within(where) from None
+        if "order" in data:
+            parts["order"] = data["order"]
+        if "animation" in data:
+            from .animation import Animation
+            table = data["animation"]
+            if not isinstance(table, dict):
+                raise SceneError("animation", "must be a table")
+            unknown_keys(table, [f.name for f in fields(Animation)], "animation")
+            try:
+                parts["animation"] = Animation(**table)
+            except SceneError as error:
+                raise error.within("animation") from None
         return Scene(shapes=tuple(shapes), **parts)
     except SceneError as error:
         raise SceneError(error.key, error.message, file or error.file) from None

@@ -50,8 +50,8 @@ class Shape:
     def kind(self) -> str:
         return type(self).__name__.lower()
 
-    def colors(self) -> np.ndarray:
-        """The shape's ramp, ``(256, 3) uint8``."""
+    def palette(self, light=None) -> np.ndarray:
+        """The shape's colour per ramp index, ``(256, 3) uint8``."""
         return colors.ramp(self.ramp)
 
     def corners(self) -> np.ndarray:  # pragma: no cover - abstract
@@ -64,9 +64,6 @@ class Shape:
     def extent(self) -> float:
         """A length that bounds the shape's size (for tolerances)."""
         raise NotImplementedError  # pragma: no cover
-
-    def params(self) -> dict:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 @dataclass(frozen=True)
@@ -107,23 +104,16 @@ class Sphere(Shape):
         cap = np.deg2rad(self.cap_degrees)
         # seed: lambda from -pi/2 + l in NN steps dl = (pi - 2 l) / NN; phi in steps 2 pi / N
         lat = np.linspace(-np.pi / 2 + cap, np.pi / 2 - cap, self.parallels + 1)
-        lon = 2 * np.pi * np.arange(self.meridians) / self.meridians
-        ring = np.cos(lat)[None, :]
-        grid = self.radius * np.stack(
-            [ring * np.cos(lon)[:, None], ring * np.sin(lon)[:, None],
-             np.broadcast_to(np.sin(lat)[None, :], (self.meridians, lat.size))], axis=-1)
-        east = np.roll(grid, -1, axis=0)          # seed: point (k + NN + 1) % NNN
-        count, bands = self.meridians, self.parallels
-        corners = np.empty((count * (bands + 2), 4, 3))
-        quads = corners[: count * bands].reshape(count, bands, 4, 3)
-        quads[:, :, 0], quads[:, :, 1] = grid[:, :-1], east[:, :-1]
-        quads[:, :, 2], quads[:, :, 3] = east[:, 1:], grid[:, 1:]
-        # seed: the last point of a meridian starts a triangle closing on the north
-        # pole; the seed's listing leaves the south cap open, we close it.
-        top, bottom = corners[count * bands: count * (bands + 1)], corners[count * (bands + 1):]
-        top[:, 0], top[:, 1], top[:, 2:] = grid[:, -1], east[:, -1], [0.0, 0.0, self.radius]
-        bottom[:, 0], bottom[:, 1], bottom[:, 2:] = east[:, 0], grid[:, 0], [0.0, 0.0, -self.radius]
-        return place(corners, self.center, self.rotate)
+        profile = self.radius * np.column_stack([np.cos(lat), np.sin(lat)])
+        # The poles close the profile: the seed's north fan of triangles
+        # (the last point of a meridian, its east neighbour and the pole), and
+        # the south fan the seed's listing leaves open.
+        profile = np.vstack([[0.0, -self.radius], profile, [0.0, self.radius]])
+        grid = revolve(profile, self.meridians)        # seed: k, (k+NN+1) % NNN, (k+NN+2) % NNN, k+1
+        quads = grid[:, 1:-1].reshape(-1, 4, 3)
+        north = grid[:, -1]
+        south = np.roll(grid[:, 0], 2, axis=1)         # start at the ring, as the north fan does
+        return place(np.concatenate([quads, north, south]), self.center, self.rotate)
 
 
 @dataclass(frozen=True)
@@ -172,7 +162,310 @@ class Torus(Shape):
         return place(corners, self.center, self.rotate)
 
 
-KINDS = {"sphere": Sphere, "torus": Torus}
+def revolve(profile, steps: int) -> np.ndarray:
+    """Turn a profile about the z axis into a grid of quads.
+
+    Parameters
+    ----------
+    profile : (m, 2) float
+        ``[radius, z]`` points in order (radius 0 puts a point on the axis,
+        which makes the adjacent quads triangles with a repeated corner).
+    steps : int
+        Slices around the axis, starting on +x.
+
+    Returns
+    -------
+    (steps, m - 1, 4, 3) float
+        Quad ``[i, j]`` has corners ``P(i, j), P(i + 1, j), P(i + 1, j + 1),
+        P(i, j + 1)``: counter-clockwise seen from the side the profile's
+        left faces (outside, for a profile running upwards at positive
+        radius).
+    """
+    profile = np.asarray(profile, dtype=float)
+    angle = 2 * np.pi * np.arange(steps) / steps
+    radius, height = profile[:, 0], profile[:, 1]
+    grid = np.empty((steps, len(profile), 3))
+    grid[..., 0] = np.cos(angle)[:, None] * radius
+    grid[..., 1] = np.sin(angle)[:, None] * radius
+    grid[..., 2] = height
+    east = np.roll(grid, -1, axis=0)
+    quads = np.empty((steps, len(profile) - 1, 4, 3))
+    quads[:, :, 0], quads[:, :, 1] = grid[:, :-1], east[:, :-1]
+    quads[:, :, 2], quads[:, :, 3] = east[:, 1:], grid[:, 1:]
+    return quads
+
+
+def _profile(value, key: str) -> np.ndarray:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) < 2:
+        raise SceneError(key, "must be a list of at least 2 [radius, z] points")
+    points = np.array([vector(p, f"{key}[{i}]", 2) for i, p in enumerate(value)])
+    if np.any(points[:, 0] < 0):
+        raise SceneError(key, "radii must be >= 0")
+    return points
+
+
+@dataclass(frozen=True)
+class Revolve(Shape):
+    """Any profile of ``[radius, z]`` points turned about the z axis.
+
+    Closed (culled, one-sided) when the profile starts and ends on the axis;
+    otherwise open and two-sided: the side facing the eye is shaded.
+    """
+
+    profile: tuple = ((1.0, 0.0), (1.0, 1.0))
+    steps: int = 48
+
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("profile", tuple(map(tuple, _profile(self.profile, "profile").tolist())))
+        self._set("steps", number(self.steps, "steps", low=3, integer=True))
+        check_budget("steps", self.facet_count())
+
+    @property
+    def closed(self) -> bool:
+        return self.profile[0][0] == 0 and self.profile[-1][0] == 0
+
+    def facet_count(self) -> int:
+        return self.steps * (len(self.profile) - 1)
+
+    def extent(self) -> float:
+        return float(np.abs(np.asarray(self.profile)).max())
+
+    def corners(self) -> np.ndarray:
+        return place(revolve(self.profile, self.steps).reshape(-1, 4, 3), self.center, self.rotate)
+
+
+@dataclass(frozen=True)
+class Lampshade(Shape):
+    """The seed's truncated cone: radius ``bottom_radius`` at z = 0 to
+    ``top_radius`` at ``height``, open at both ends (two-sided: the inside
+    seen through the top is shaded with inward normals, the seed's second
+    remedy). ``lid = true`` closes the top (the seed's first remedy).
+
+    ``steps``: slices around the axis (vertical strips, as the seed draws
+    them), or ``[around, along]`` for a finer grid.
+    """
+
+    bottom_radius: float = 1.0
+    top_radius: float = 0.5
+    height: float = 1.0
+    steps: object = 48
+    lid: bool = False
+
+    closed = False
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("bottom_radius", number(self.bottom_radius, "bottom_radius", low=0, low_open=True))
+        self._set("top_radius", number(self.top_radius, "top_radius", low=0))
+        self._set("height", number(self.height, "height", low=0, low_open=True))
+        if isinstance(self.steps, (list, tuple)):
+            steps = vector(self.steps, "steps", 2, low=1, integer=True)
+        else:
+            steps = (number(self.steps, "steps", integer=True), 1)
+        if steps[0] < 3:
+            raise SceneError("steps", f"must have at least 3 slices around the axis, got {steps[0]}")
+        self._set("steps", steps)
+        if not isinstance(self.lid, bool):
+            raise SceneError("lid", f"must be true or false, got {self.lid!r}")
+        check_budget("steps", self.facet_count())
+
+    def facet_count(self) -> int:
+        return self.steps[0] * (self.steps[1] + (1 if self.lid else 0))
+
+    def extent(self) -> float:
+        return max(self.bottom_radius, self.top_radius, self.height)
+
+    def corners(self) -> np.ndarray:
+        around, along = self.steps
+        t = np.linspace(0.0, 1.0, along + 1)
+        # seed: x = (1 - 0.5 z) cos(phi), y = (1 - 0.5 z) sin(phi), 0 <= z <= 1
+        profile = np.column_stack([self.bottom_radius + (self.top_radius - self.bottom_radius) * t,
+                                   self.height * t])
+        if self.lid:
+            profile = np.vstack([profile, [0.0, self.height]])
+        return place(revolve(profile, around).reshape(-1, 4, 3), self.center, self.rotate)
+
+
+@dataclass(frozen=True)
+class Pyramids(Shape):
+    """The seed's pyramid of pyramids: nested regular tetrahedra.
+
+    Level 0 is one regular tetrahedron whose horizontal base has its
+    centroid at ``center`` and its vertices at ``length`` from it, one of
+    them on +x; its apex is ``length * sqrt 2`` above. Level n puts four
+    level n-1 pyramids of half the length at the corners (the seed's
+    ``pyramide(xg, yg, zg, L, n)`` calling itself four times): 4^n
+    tetrahedra. The facets come in the recursion's order, children taken
+    from far to near for the seed's view (+x, then the vertex at 120
+    degrees, then 240, then the top one).
+
+    ``colors = [lit, unlit]`` paints faces turned towards the light in the
+    first colour and the others in the second (the seed's two colours);
+    without it the ramp shades them like any shape.
+    """
+
+    length: float = 1.0
+    level: int = 2
+    colors: tuple | None = None
+
+    closed = True
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("length", number(self.length, "length", low=0, low_open=True))
+        self._set("level", number(self.level, "level", low=0, high=10, integer=True))
+        if self.colors is not None:
+            if isinstance(self.colors, str) or not hasattr(self.colors, "__len__") or len(self.colors) != 2:
+                raise SceneError("colors", "must be a list of two colours: [lit, unlit]")
+            for i, c in enumerate(self.colors):
+                colors.parse_color(c, f"colors[{i}]")
+            self._set("colors", tuple(self.colors))
+        check_budget("level", self.facet_count())
+
+    def facet_count(self) -> int:
+        return 4 * 4 ** self.level
+
+    def extent(self) -> float:
+        return self.length * np.sqrt(2)
+
+    def palette(self, light=None) -> np.ndarray:
+        if self.colors is None:
+            return super().palette(light)
+        lit, unlit = (colors.parse_color(c) for c in self.colors)
+        split = int(light.ambient) if light is not None else 25
+        table = np.empty((256, 3), dtype=np.uint8)
+        table[: split + 1], table[split + 1:] = unlit, lit      # index ambient + diffuse cos > ambient: lit
+        return table
+
+    def corners(self) -> np.ndarray:
+        # One level of the recursion for every tetrahedron at once: offsets of
+        # the four children's base centroids, in drawing order.
+        apex = np.sqrt(2.0)
+        angle = np.deg2rad([0.0, 120.0, 240.0])
+        children = np.array([[np.cos(a) / 2, np.sin(a) / 2, 0.0] for a in angle] + [[0.0, 0.0, apex / 2]])
+        centers = np.zeros((1, 3))
+        for level in range(self.level):
+            size = 0.5 ** level
+            centers = (centers[:, None, :] + size * children[None, :, :]).reshape(-1, 3)
+        size = 0.5 ** self.level
+        base = np.array([[np.cos(a), np.sin(a), 0.0] for a in angle])
+        top = np.array([0.0, 0.0, apex])
+        b0, b1, b2 = base
+        faces = np.array([[b0, b2, b1, b1], [b0, b1, top, top], [b1, b2, top, top], [b2, b0, top, top]])
+        corners = (centers[:, None, None, :] + size * faces[None]).reshape(-1, 4, 3) * self.length
+        return place(corners, self.center, self.rotate)
+
+
+SEED_SURFACE = "exp(-x*x - y*y) * cos(0.5*(x*x + y*y))"
+
+
+def _params(value, key: str = "params") -> dict:
+    if not isinstance(value, dict):
+        raise SceneError(key, f"must be a table of name = number, got {value!r}")
+    return {name: number(v, f"{key}.{name}") for name, v in value.items()}
+
+
+def _function(spec, variables, params, key):
+    """A vectorised function of ``variables`` from a whitelisted expression or a callable."""
+    from .expression import as_function
+    return as_function(spec, variables, params, key)
+
+
+def _heights(function, key, variables, arrays):
+    from .expression import evaluate_finite
+    return evaluate_finite(function, key, **dict(zip(variables, arrays)))
+
+
+@dataclass(frozen=True)
+class Surface(Shape):
+    """A height field ``z = f(x, y)`` over a rectangle, two-sided.
+
+    ``z`` is an expression in ``x``, ``y`` and the names of ``params``
+    (scene files: a whitelisted string, never Python's eval), or any
+    vectorised callable in the API. ``resolution = [nx, ny]`` cells.
+    """
+
+    z: object = SEED_SURFACE
+    x: tuple = (-2.0, 2.0)
+    y: tuple = (-2.0, 2.0)
+    resolution: tuple = (60, 60)
+    params: dict = None
+
+    closed = False
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        for name in ("x", "y"):
+            low, high = vector(getattr(self, name), name, 2)
+            if not high > low:
+                raise SceneError(name, f"must be [min, max] with max > min, got [{low}, {high}]")
+            self._set(name, (low, high))
+        self._set("resolution", vector(self.resolution, "resolution", 2, low=1, integer=True))
+        self._set("params", _params(self.params or {}))
+        check_budget("resolution", self.facet_count())
+        _function(self.z, ("x", "y"), self.params, "z")      # refuse a bad expression now
+
+    def facet_count(self) -> int:
+        return self.resolution[0] * self.resolution[1]
+
+    def extent(self) -> float:
+        return float(max(map(abs, self.x + self.y)))
+
+    def corners(self) -> np.ndarray:
+        nx, ny = self.resolution
+        gx, gy = np.meshgrid(np.linspace(*self.x, nx + 1), np.linspace(*self.y, ny + 1), indexing="ij")
+        gz = _heights(_function(self.z, ("x", "y"), self.params, "z"), "z", ("x", "y"), (gx, gy))
+        grid = np.stack([gx, gy, np.broadcast_to(gz, gx.shape)], axis=-1)
+        quads = np.empty((nx, ny, 4, 3))
+        quads[:, :, 0], quads[:, :, 1] = grid[:-1, :-1], grid[1:, :-1]
+        quads[:, :, 2], quads[:, :, 3] = grid[1:, 1:], grid[:-1, 1:]
+        return place(quads.reshape(-1, 4, 3), self.center, self.rotate)
+
+
+@dataclass(frozen=True)
+class Revolution(Shape):
+    """A surface of revolution ``z = f(r)``, ``r = sqrt(x^2 + y^2)``, over a
+    disc of ``radius``; ``steps = [around, along]``; two-sided."""
+
+    z: object = "exp(-r*r) * cos(0.5*r*r)"
+    radius: float = 2.0
+    steps: tuple = (96, 40)
+    params: dict = None
+
+    closed = False
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("radius", number(self.radius, "radius", low=0, low_open=True))
+        self._set("steps", vector(self.steps, "steps", 2, low=1, integer=True))
+        if self.steps[0] < 3:
+            raise SceneError("steps", f"must have at least 3 slices around the axis, got {self.steps[0]}")
+        self._set("params", _params(self.params or {}))
+        check_budget("steps", self.facet_count())
+        _function(self.z, ("r",), self.params, "z")
+
+    def facet_count(self) -> int:
+        return self.steps[0] * self.steps[1]
+
+    def extent(self) -> float:
+        return self.radius
+
+    def corners(self) -> np.ndarray:
+        around, along = self.steps
+        r = np.linspace(0.0, self.radius, along + 1)
+        z = np.broadcast_to(_heights(_function(self.z, ("r",), self.params, "z"), "z", ("r",), (r,)), r.shape)
+        return place(revolve(np.column_stack([r, z]), around).reshape(-1, 4, 3), self.center, self.rotate)
+
+
+KINDS = {"sphere": Sphere, "torus": Torus, "surface": Surface, "revolution": Revolution,
+         "revolve": Revolve, "lampshade": Lampshade, "pyramids": Pyramids}
 
 
 def sphere(**params) -> Sphere:
@@ -183,6 +476,31 @@ def sphere(**params) -> Sphere:
 def torus(**params) -> Torus:
     """A torus; see :class:`Torus` for the parameters."""
     return Torus(**params)
+
+
+def surface(**params) -> Surface:
+    """A height field z = f(x, y); see :class:`Surface`."""
+    return Surface(**params)
+
+
+def revolution(**params) -> Revolution:
+    """A surface of revolution z = f(r); see :class:`Revolution`."""
+    return Revolution(**params)
+
+
+def revolved(**params) -> Revolve:
+    """A profile turned about z; see :class:`Revolve`."""
+    return Revolve(**params)
+
+
+def lampshade(**params) -> Lampshade:
+    """The seed's truncated cone; see :class:`Lampshade`."""
+    return Lampshade(**params)
+
+
+def pyramids(**params) -> Pyramids:
+    """The seed's pyramid of pyramids; see :class:`Pyramids` (``colors`` = [lit, unlit])."""
+    return Pyramids(**params)
 
 
 def make(kind: str, params: dict) -> Shape:

@@ -15,6 +15,7 @@ silhouette, for the cost of one ``stroke`` attribute per path.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -144,15 +145,23 @@ def to_svg(picture: Picture) -> str:
             drawing.add(drawing.path(d=picture.shadow.d, fill=picture.shadow.fill,
                                      clip_path="url(#ground)"))
     if picture.layers:
+        # A paint used by several paths becomes a CSS class (named in order
+        # of first use), so those paths carry `class="c3"`, not their colours
+        # again; a paint used once stays in the path's attributes, cheaper.
+        paints = [_paint(layer, s) for layer in picture.layers]
+        uses = Counter(paints)
+        classes = {}
+        for paint in paints:
+            if uses[paint] > 1 and paint not in classes:
+                classes[paint] = f"c{len(classes)}"
+        if classes:
+            drawing.embed_stylesheet("".join(f".{name}{{{paint}}}" for paint, name in classes.items()))
         facets = drawing.defs.add(drawing.g(id="facets"))
-        for layer in picture.layers:
-            attributes = {"fill": layer.fill or "none"}
-            if layer.stroke:
-                attributes["stroke"] = layer.stroke
-            if layer.width is not None:
-                attributes["stroke_width"] = _number(layer.width * s)
-                attributes["stroke_linejoin"] = "round"
-            facets.add(drawing.path(d=layer.d, **attributes))
+        for layer, paint in zip(picture.layers, paints):
+            if paint in classes:
+                facets.add(drawing.path(d=layer.d, class_=classes[paint]))
+            else:
+                facets.add(drawing.path(d=layer.d, **_attributes(layer, s)))
         if UNDERLAY_WIDTH and picture.silhouette and any(layer.width is None for layer in picture.layers):
             clip = drawing.defs.add(drawing.clipPath(id="silhouette"))
             clip.add(drawing.path(d=picture.silhouette))
@@ -160,6 +169,22 @@ def to_svg(picture: Picture) -> str:
                                     stroke_linejoin="round", clip_path="url(#silhouette)"))
         drawing.add(drawing.use("#facets", stroke_width="0"))
     return drawing.tostring()
+
+
+def _attributes(layer: Layer, scale: int) -> dict:
+    """A layer's fill and stroke as presentation attributes (svgwrite names)."""
+    attributes = {"fill": layer.fill or "none"}
+    if layer.stroke:
+        attributes["stroke"] = layer.stroke
+    if layer.width is not None:
+        attributes["stroke_width"] = _number(layer.width * scale)
+        attributes["stroke_linejoin"] = "round"
+    return attributes
+
+
+def _paint(layer: Layer, scale: int) -> str:
+    """The same as CSS declarations."""
+    return ";".join(f"{name.replace('_', '-')}:{value}" for name, value in _attributes(layer, scale).items())
 
 
 def _number(value: float) -> str:

@@ -125,7 +125,7 @@ def seam_pixels(scene, scale=1):
     """
     from svgfacets.render import draw_list
 
-    screen, rgb, _ = draw_list(scene)
+    screen, rgb, _, _ = draw_list(scene)
     width, height = scene.canvas.width * scale, scene.canvas.height * scale
     raster = svgfacets.rasterize(svgfacets.render(scene), scale=scale)[..., :3].astype(float)
     polygons = screen * scale
@@ -251,3 +251,83 @@ def point_segment_distance(points, loop):
         nearest = a + t[..., None] * ab
         best[chunk] = np.min(np.linalg.norm(p - nearest, axis=-1), axis=1)
     return best
+
+
+# --------------------------------------------------------------------------
+# The exactness oracle: a z-buffer of the same planar facets.
+
+def zbuffer(polygons, depths, width, height, factor=4):
+    """Nearest facet at each of ``factor`` x ``factor`` samples per pixel.
+
+    Parameters
+    ----------
+    polygons : (n, k, 2) float, screen px (convex, planar facets)
+    depths : (n, k) float, depth of each corner (larger = farther)
+
+    Returns ``(h * factor, w * factor) int``: facet index, -1 for none.
+    Depth is interpolated on each facet's plane, an affine function of the
+    screen position under the parallel projection; equal depths keep the
+    lower index.
+    """
+    big = polygons * factor
+    w, h = width * factor, height * factor
+    best = np.full(h * w, np.inf)
+    winner = np.full(h * w, -1, dtype=np.int64)
+    plane = _depth_planes(big, depths)
+    for chunk in np.array_split(np.arange(len(big)), max(1, len(big) // 3000)):
+        part = big[chunk]
+        facet, px, py = _candidates(part, w, h)
+        points = np.stack([px + 0.5, py + 0.5], axis=1)
+        inside = np.all(_edge_values(part, facet, points) >= 0, axis=1)
+        index, px, py = chunk[facet[inside]], px[inside], py[inside]
+        depth = plane[index, 0] * (px + 0.5) + plane[index, 1] * (py + 0.5) + plane[index, 2]
+        flat = py * w + px
+        order = np.lexsort((index, depth, flat))
+        flat, depth, index = flat[order], depth[order], index[order]
+        first = np.r_[True, flat[1:] != flat[:-1]]
+        flat, depth, index = flat[first], depth[first], index[first]
+        better = depth < best[flat]
+        best[flat[better]] = depth[better]
+        winner[flat[better]] = index[better]
+    return winner.reshape(h, w)
+
+
+def _depth_planes(polygons, depths):
+    """(n, 3) coefficients a, b, c with depth = a u + b v + c on each facet.
+
+    Least squares over the corners: exact for planar facets, and a repeated
+    corner does no harm.
+    """
+    u, v = polygons[..., 0], polygons[..., 1]
+    design = np.stack([u, v, np.ones_like(u)], axis=-1)
+    normal = np.einsum("nki,nkj->nij", design, design)
+    right = np.einsum("nki,nk->ni", design, depths)
+    return np.linalg.solve(normal, right[..., None])[..., 0]
+
+
+def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
+    """Pixels whose colour is not that of the nearest facet, away from edges.
+
+    A pixel counts when all its ``factor**2`` samples see the same facet and
+    its 8 neighbours do too (the 1 px band around edges is left out); it is
+    wrong when its cairosvg colour differs from that facet's colour by more
+    than 2 levels in some channel. Returns ``(wrong, checked)``.
+    """
+    from svgfacets.render import draw_list
+
+    screen, rgb, _, depth = draw_list(scene)
+    width, height = scene.canvas.width * scale, scene.canvas.height * scale
+    winner = zbuffer(screen * scale, depth, width, height, factor)
+    blocks = winner.reshape(height, factor, width, factor)
+    first = blocks[:, 0, :, 0]
+    uniform = np.all(blocks == first[:, None, :, None], axis=(1, 3)) & (first >= 0)
+    same_as_neighbours = uniform.copy()
+    padded = np.pad(first, 1, constant_values=-2)
+    for dy in range(3):
+        for dx in range(3):
+            same_as_neighbours &= padded[dy:dy + height, dx:dx + width] == first
+    checked = erode(uniform, 1) & same_as_neighbours
+    raster = svgfacets.rasterize(svgfacets.render(scene), scale=scale)[..., :3].astype(int)
+    expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
+    wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
+    return int(wrong.sum()), int(checked.sum())

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -219,10 +220,13 @@ def test_full_scene_renders(full_path, tmp_path):
     fills = {p.get("fill") for p in root.iter(f"{SVG_NS}path")}
     assert "#006400" in fills                                       # darkgreen ground
     assert "#003300" in fills                                       # the shadow
+    # Strokes come as attributes, or through a CSS class shared by several paths.
+    style = "".join(node.text or "" for node in root.iter(f"{SVG_NS}style"))
     strokes = {p.get("stroke") for p in root.iter(f"{SVG_NS}path")}
+    strokes |= set(re.findall(r"stroke:(#[0-9a-f]{6})", style))
     assert "#008080" in strokes                                     # the wireframe torus: ramp[205]
     # several shapes: painter order, wireframe paths carry their own width
-    assert any(p.get("stroke-width") for p in root.iter(f"{SVG_NS}path"))
+    assert any(p.get("stroke-width") for p in root.iter(f"{SVG_NS}path")) or "stroke-width:" in style
     assert root.find(f"{SVG_NS}defs/{SVG_NS}g[@id='facets']") is not None
 
 

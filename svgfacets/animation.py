@@ -1,0 +1,227 @@
+"""Animations: a scene whose parameters vary from frame to frame.
+
+The frames render in parallel, one process per core, and come out as
+numbered SVG files, as one animated SVG (SMIL: each frame is a group whose
+visibility switches on for its share of the duration), or both.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .validate import SceneError, number
+
+
+@dataclass(frozen=True)
+class Animation:
+    """``frames`` pictures over ``duration`` seconds, looping or not.
+
+    ``vary`` maps a parameter name to ``[first, last]``: frame ``k`` of
+    ``n`` gives it ``first + (last - first) * k / (n - 1)``. Every shape
+    whose ``params`` has that name (surfaces, surfaces of revolution) takes
+    the value.
+    """
+
+    frames: int = 24
+    duration: float = 2.0
+    loop: bool = True
+    vary: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        object.__setattr__(self, "frames", number(self.frames, "frames", low=1, high=10_000, integer=True))
+        object.__setattr__(self, "duration", number(self.duration, "duration", low=0, low_open=True))
+        if not isinstance(self.loop, bool):
+            raise SceneError("loop", f"must be true or false, got {self.loop!r}")
+        if not isinstance(self.vary, dict):
+            raise SceneError("vary", "must be a table of name = [first, last]")
+        vary = {}
+        for name, span in self.vary.items():
+            if isinstance(span, (str, bytes)) or not hasattr(span, "__len__") or len(span) != 2:
+                raise SceneError(f"vary.{name}", f"must be [first, last], got {span!r}")
+            vary[name] = (number(span[0], f"vary.{name}[0]"), number(span[1], f"vary.{name}[1]"))
+        object.__setattr__(self, "vary", vary)
+
+    def values(self) -> list[dict]:
+        """The parameter values of each frame."""
+        steps = np.linspace(0.0, 1.0, self.frames) if self.frames > 1 else np.zeros(1)
+        return [{name: first + (last - first) * float(t) for name, (first, last) in self.vary.items()}
+                for t in steps]
+
+
+def frame_scenes(scene, animation: Animation) -> list:
+    """One scene per frame, with the varied parameters set."""
+    users = {name: [i for i, s in enumerate(scene.shapes) if name in (getattr(s, "params", None) or {})]
+             for name in animation.vary}
+    for name, shapes in users.items():
+        if not shapes:
+            raise SceneError(f"animation.vary.{name}", "no shape has a parameter of that name "
+                             "(give it in a surface's or revolution's params)")
+    scenes = []
+    for values in animation.values():
+        shapes = list(scene.shapes)
+        for name, value in values.items():
+            for i in users[name]:
+                shapes[i] = replace(shapes[i], params={**shapes[i].params, name: value})
+        scenes.append(replace(scene, shapes=tuple(shapes)))
+    return scenes
+
+
+def render_frames(scenes, workers: int | None = None, progress=None) -> list[str]:
+    """SVG text of each scene, rendered in parallel (in order)."""
+    from .render import render
+
+    workers = workers or os.cpu_count() or 1
+    texts = []
+    if workers > 1 and len(scenes) > 1:
+        try:
+            with ProcessPoolExecutor(max_workers=min(workers, len(scenes))) as pool:
+                for text in pool.map(render, scenes):
+                    texts.append(text)
+                    if progress:
+                        progress(len(texts), len(scenes))
+            return texts
+        except (TypeError, AttributeError, ImportError) as error:   # e.g. a lambda that cannot be pickled
+            if "pickle" not in str(error).lower():
+                raise
+            texts = []
+    for scene in scenes:
+        texts.append(render(scene))
+        if progress:
+            progress(len(texts), len(scenes))
+    return texts
+
+
+_ID = re.compile(r'\bid="([^"]+)"')
+_REF = re.compile(r'(url\(#|href="#)([^")]+)')
+_CLASS = re.compile(r'\bclass="([^"]+)"')
+_RULE = re.compile(r"\.(c\d+)\{")
+
+
+def animated_svg(texts: list[str], animation: Animation, title: str = "svgfacets animation") -> str:
+    """One SVG that plays the frames: SMIL switches each frame group's visibility."""
+    from xml.sax.saxutils import escape
+
+    opening = re.search(r"<svg\b[^>]*>", texts[0]).group(0)
+    count = len(texts)
+    repeat = 'repeatCount="indefinite"' if animation.loop else 'repeatCount="1" fill="freeze"'
+    parts = ['<?xml version="1.0" encoding="utf-8"?>\n', opening,
+             f"<title>{escape(title)}</title>",
+             f"<desc>{count} frames, {_seconds(animation.duration)}s, "
+             f"{'looping' if animation.loop else 'once'}</desc>"]
+    for k, text in enumerate(texts):
+        _, body = _frame_body(text, k)
+        parts.append(f'<g id="frame{k}" visibility="{"visible" if k == 0 else "hidden"}">')
+        if count > 1:
+            parts.append(_switch(k, count, animation.duration, repeat))
+        parts.append(body + "</g>")
+    parts.append("</svg>")
+    return "".join(parts)
+
+
+def _frame_body(text: str, k: int) -> tuple[str, str]:
+    """A frame's SVG opening tag and its content, with ids made unique to frame k."""
+    opening = re.search(r"<svg\b[^>]*>", text).group(0)
+    body = text[text.index(opening) + len(opening): text.rindex("</svg>")]
+    body = re.sub(r"<title>.*?</title>|<desc>.*?</desc>", "", body, flags=re.S)
+    body = _ID.sub(lambda m: f'id="f{k}-{m.group(1)}"', body)
+    # CSS classes are document-wide: each frame gets its own names.
+    body = _CLASS.sub(lambda m: f'class="f{k}-{m.group(1)}"', body)
+    body = _RULE.sub(lambda m: f".f{k}-{m.group(1)}{{", body)
+    return opening, _REF.sub(lambda m: f"{m.group(1)}f{k}-{m.group(2)}", body)
+
+
+def strip(texts: list[str], count: int = 6, columns: int = 3, title: str = "frames") -> str:
+    """``count`` frames, evenly chosen, side by side in one static SVG."""
+    from xml.sax.saxutils import escape
+
+    chosen = np.unique(np.linspace(0, len(texts) - 1, min(count, len(texts))).round().astype(int))
+    opening = re.search(r"<svg\b[^>]*>", texts[0]).group(0)
+    width = int(re.search(r'\bwidth="(\d+)"', opening).group(1))
+    height = int(re.search(r'\bheight="(\d+)"', opening).group(1))
+    view = [float(v) for v in re.split(r"[ ,]+", re.search(r'viewBox="([^"]+)"', opening).group(1))]
+    cell_w, cell_h = view[2], view[3]
+    rows = -(-len(chosen) // columns)
+    parts = [f'<?xml version="1.0" encoding="utf-8"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
+             f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{width * columns}" '
+             f'height="{height * rows}" viewBox="0 0 {_number(cell_w * columns)} {_number(cell_h * rows)}">'
+             f'<title>{escape(title)}</title><defs><clipPath id="cell">'
+             f'<rect width="{_number(cell_w)}" height="{_number(cell_h)}"/></clipPath></defs>']
+    for slot, k in enumerate(chosen.tolist()):
+        _, body = _frame_body(texts[k], k)
+        x, y = cell_w * (slot % columns), cell_h * (slot // columns)
+        # Groups moved into place (cairosvg is slow with nested <svg> elements).
+        parts.append(f'<g transform="translate({_number(x)},{_number(y)})"><g clip-path="url(#cell)">'
+                     f'{body}</g></g>')
+    parts.append("</svg>")
+    return "".join(parts)
+
+
+def _number(value: float) -> str:
+    return f"{value:.3f}".rstrip("0").rstrip(".") or "0"
+
+
+def _switch(k: int, count: int, duration: float, repeat: str) -> str:
+    """A discrete SMIL animation showing frame k during [k/n, (k+1)/n) of each cycle."""
+    start, end = k / count, (k + 1) / count
+    if k == 0:
+        values, times = "visible;hidden", f"0;{_fraction(end)}"
+    elif k == count - 1:
+        values, times = "hidden;visible", f"0;{_fraction(start)}"
+    else:
+        values, times = "hidden;visible;hidden", f"0;{_fraction(start)};{_fraction(end)}"
+    return (f'<animate attributeName="visibility" calcMode="discrete" values="{values}" '
+            f'keyTimes="{times}" dur="{_seconds(duration)}s" {repeat}/>')
+
+
+def _fraction(value: float) -> str:
+    return f"{value:.6f}".rstrip("0").rstrip(".") or "0"
+
+
+def _seconds(value: float) -> str:
+    return f"{value:.3f}".rstrip("0").rstrip(".")
+
+
+def progress_bar(done: int, total: int, stream=None) -> None:
+    """``[#####.....] 12/24 frames`` on stderr, redrawn in place."""
+    stream = stream or sys.stderr
+    width = 30
+    filled = int(width * done / total)
+    stream.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} frames")
+    if done == total:
+        stream.write("\n")
+    stream.flush()
+
+
+def animate(scene, path=None, frames_dir=None, *, workers: int | None = None, progress=None,
+            frames_out: list | None = None) -> str:
+    """Render ``scene.animation``: the animated SVG text, written to ``path``
+    and/or as numbered frames in ``frames_dir`` if given (``frames_out``, a
+    list, receives each frame's SVG text)."""
+    from .writer import check_output, write_atomic, write_output
+
+    animation = scene.animation or Animation(frames=1)
+    if path is not None:
+        check_output(path)
+    if frames_dir is not None:
+        folder = Path(frames_dir)
+        if folder.exists() and not folder.is_dir():
+            raise SceneError("--frames", f"{folder} exists and is not a directory")
+    texts = render_frames(frame_scenes(scene, animation), workers, progress)
+    text = animated_svg(texts, animation, scene.canvas.title)
+    if frames_out is not None:
+        frames_out.extend(texts)
+    if frames_dir is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+        digits = max(3, len(str(len(texts) - 1)))
+        for k, frame in enumerate(texts):
+            write_atomic(folder / f"frame-{k:0{digits}d}.svg", frame.encode("utf-8"))
+    if path is not None:
+        write_output(text, path)
+    return text
