@@ -88,7 +88,10 @@ def render_command(args) -> int:
     scene = load_scene(args.scene) if args.scene else seed_scene()
     stats = Stats()
     started = time.perf_counter()
-    text = render(scene, None if to_stdout else args.output, stats=stats, scale=args.scale)
+    try:
+        text = render(scene, None if to_stdout else args.output, stats=stats, scale=args.scale)
+    except SceneError as error:               # found while rendering: name the file too
+        raise SceneError(error.key, error.message, error.file or args.scene) from None
     if to_stdout:
         sys.stdout.write(text)
     if args.verbose:
@@ -114,7 +117,7 @@ def animate_command(args) -> int:
     try:
         animate(scene, args.output, args.frames, workers=args.workers, progress=progress_bar)
     except SceneError as error:
-        raise SceneError(error.key, error.message, args.scene) from None
+        raise SceneError(error.key, error.message, error.file or args.scene) from None
     return 0
 
 

@@ -42,8 +42,13 @@ class Facets:
 
 def tessellate(shapes) -> Facets:
     """All shapes' facets in one batch, tagged with their shape index."""
+    from .validate import SceneError
+
     parts = []
     for index, shape in enumerate(shapes):
-        corners = np.asarray(shape.corners(), dtype=np.float64)
+        try:
+            corners = np.asarray(shape.corners(), dtype=np.float64)
+        except SceneError as error:           # e.g. an expression that gives NaN
+            raise error.within(f"shape[{index}]") from None
         parts.append(Facets(corners, np.full(len(corners), index, dtype=np.int64)))
     return Facets.concat(parts)
