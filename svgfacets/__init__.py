@@ -10,12 +10,13 @@ __version__ = "0.1.0"
 from .raster import rasterize
 from .render import render
 from .scene import Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
-from .shapes import (Lampshade, Pyramids, Revolution, Revolve, Sphere, Surface, Torus, lampshade,
-                     pyramids, revolution, revolve, revolved, sphere, surface, torus)
+from .shapes import (Box, Lampshade, Mesh, Pyramids, Revolution, Revolve, Sphere, Surface, Torus,
+                     box, lampshade, mesh, pyramids, revolution, revolve, revolved, sphere, surface,
+                     torus)
 from .validate import SceneError
 
 __all__ = [
-    "Camera", "Canvas", "Ground", "Lampshade", "Light", "Pyramids", "Revolution", "Revolve",
+    "Box", "Camera", "Canvas", "Ground", "Lampshade", "Mesh", "box", "mesh", "Light", "Pyramids", "Revolution", "Revolve",
     "Scene", "SceneError", "Sphere", "Surface", "Torus", "lampshade", "load_scene", "pyramids",
     "rasterize", "render", "revolution", "revolve", "revolved", "seed_scene", "sphere", "surface",
     "torus",

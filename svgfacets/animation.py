@@ -101,7 +101,7 @@ def render_frames(scenes, workers: int | None = None, progress=None) -> list[str
 _ID = re.compile(r'\bid="([^"]+)"')
 _REF = re.compile(r'(url\(#|href="#)([^")]+)')
 _CLASS = re.compile(r'\bclass="([^"]+)"')
-_RULE = re.compile(r"\.(c\d+)\{")
+_RULE = re.compile(r"\.(c[0-9-]+)\{")
 
 
 def animated_svg(texts: list[str], animation: Animation, title: str = "svgfacets animation") -> str:

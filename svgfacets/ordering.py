@@ -47,6 +47,22 @@ PAIR_BUDGET = 4_000_000
 def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
     """Facets whose projection overlaps another's interior, ``(n,) bool``.
 
+    A facet that overlaps nothing can be drawn at any time without changing
+    the picture, so an order is only needed for the others. ``None`` pairs
+    (over the budget) count every facet as overlapping.
+    """
+    hits = np.zeros(len(screen), dtype=bool)
+    pairs = overlap_pairs(screen, slack)
+    if pairs is None:
+        return np.ones(len(screen), dtype=bool)
+    hits[pairs[0]] = True
+    hits[pairs[1]] = True
+    return hits
+
+
+def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
+    """Pairs of facets whose projections overlap, ``(a, b)`` index arrays.
+
     Parameters
     ----------
     screen : (n, k, 2) float or int
@@ -55,16 +71,16 @@ def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
         Overlaps thinner than this (screen units) are contacts, not overlaps:
         neighbours sharing an edge never count.
 
-    A facet that overlaps nothing can be drawn at any time without changing
-    the picture, so the painter's order is only needed for the others.
     Candidates come from a sweep over x intervals, then y intervals; each
     pair is settled by the separating-axis test on both facets' edge
-    normals. Exact for convex facets, conservative otherwise.
+    normals: exact for convex facets, conservative otherwise. Returns
+    ``None`` when the sweep would examine more than :data:`PAIR_BUDGET`
+    candidates.
     """
     n = len(screen)
-    hits = np.zeros(n, dtype=bool)
+    empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if n < 2:
-        return hits
+        return empty
     points = screen.astype(np.float64)
     low_x, high_x = points[..., 0].min(axis=1), points[..., 0].max(axis=1)
     low_y, high_y = points[..., 1].min(axis=1), points[..., 1].max(axis=1)
@@ -74,19 +90,20 @@ def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
     # before this one's ends.
     reach = np.searchsorted(sorted_low, high_x[order] - slack, side="left")
     counts = np.maximum(reach - np.arange(n) - 1, 0)
-    if counts.sum() > PAIR_BUDGET:
-        return np.ones(n, dtype=bool)
+    total = int(counts.sum())
+    if total > PAIR_BUDGET:
+        return None
     first = np.repeat(np.arange(n), counts)
-    second = first + 1 + (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts))
+    second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))
     a, b = order[first], order[second]
     near = (low_y[a] < high_y[b] - slack) & (low_y[b] < high_y[a] - slack)
     a, b = a[near], b[near]
     if len(a) == 0:
-        return hits
+        return empty
     together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
-    hits[a[together]] = True
-    hits[b[together]] = True
-    return hits
+    a, b = a[together], b[together]
+    swap = a > b
+    return np.where(swap, b, a), np.where(swap, a, b)
 
 
 def _separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:

@@ -9,9 +9,10 @@ import numpy as np
 from . import outline, svg
 from .colors import hex_color
 from .facets import Facets, tessellate
-from .geometry import unit_normals
+from .geometry import clip_above, unit_normals
 from .lighting import shade
 from .ordering import cull, overlapping, painter
+from .visibility import exact_order
 from .projection import View, view
 from .scene import Scene
 from .shadow import cast_shadow
@@ -44,7 +45,8 @@ def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float 
     shadow = shadow_layer(scene, facets, normals, two_sided, camera)
     visible = cull(normals, camera.eye, ~two_sided)
     stats.culled = int((~visible).sum())
-    picture = compose(scene, facets.take(visible), indices[visible], camera, shadow, stats)
+    sides, ground_slot = ground_sides(scene, facets.take(visible), normals[visible], indices[visible], camera)
+    picture = compose(scene, sides, ground_slot, camera, shadow, stats)
     text = '<?xml version="1.0" encoding="utf-8"?>\n' + svg.to_svg(picture)
     if path is not None:
         write_output(text, path, scale=scale)
@@ -112,74 +114,148 @@ def one_convex_shape(scene: Scene) -> bool:
     return len(scene.shapes) == 1 and scene.shapes[0].convex and scene.shapes[0].closed
 
 
-def compose(scene, facets, indices, camera, shadow, stats) -> Picture:
+def ground_sides(scene, facets, normals, indices, camera):
+    """The visible facets on each side of the ground plane, far side first.
+
+    The ground's plane is the root of a BSP tree: whatever lies beyond it
+    (seen from the eye) is drawn before the ground and its shadow, the rest
+    after. Facets crossing the plane are cut in two. Returns ``(sides,
+    ground_slot)``: a list of ``(facets, normals, indices)`` and the
+    position of the ground among them.
+    """
+    whole = [(facets, normals, indices)]
+    if scene.ground is None or len(facets) == 0:
+        return whole, 0
+    z = scene.ground.z
+    heights = facets.corners[..., 2]
+    above_eye = camera.eye[2] >= 0
+    if above_eye and heights.min() >= z:
+        return whole, 0                          # everything stands on the ground
+    if not above_eye and heights.max() <= z:
+        return whole, 1                          # everything hangs below it
+    up = _side(facets, normals, indices, z, +1)
+    down = _side(facets, normals, indices, z, -1)
+    return ([down, up], 1) if above_eye else ([up, down], 1)
+
+
+def _side(facets, normals, indices, z, sign):
+    """The parts of the facets above (sign +1) or below (-1) the plane z."""
+    corners = facets.corners * np.array([1.0, 1.0, sign])
+    cut, kept = clip_above(corners, sign * z)
+    cut = cut[kept] * np.array([1.0, 1.0, sign])
+    return Facets(cut, facets.shape[kept]), normals[kept], indices[kept]
+
+
+def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     """Order the visible facets, colour them and reduce them to paths."""
     scale = _scale(scene)
     ground = None
     if scene.ground is not None:
         g = grid(camera.project(scene.ground.polygon()), scale)
         ground = Layer(polygons_data(g[None]), hex_color_of(scene.ground.color))
-    screen = grid(camera.project(facets.corners), scale)
+        if camera.eye[2] < 0:
+            shadow = None                       # the shadow lies on the side not seen
     ramps = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
-    styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
-    wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
-    order, stats.order = drawing_order(scene, facets, camera)
-    silhouette, layers = "", []
-    if stats.order.startswith("cull") and wire.any():
-        layers = wire_edges(screen, ramps[0])
-    elif stats.order.startswith("cull"):
-        layers = bands(screen, facets.shape, indices, ramps)
-        # The bands of one convex shape cover its projection: their hull.
-        loop = outline.hull(screen.reshape(-1, 2))
-        silhouette = path_data(loop, [0, len(loop)])
-    elif len(facets):
-        # Facets that overlap no other facet can be drawn at any time: they
-        # merge into colour bands; the rest keep the order, back to front.
-        free = ~overlapping(screen) & ~wire
-        stats.order += f" ({int((~free).sum())} of {len(free)} facets overlap others)"
-        layers = bands(screen[free], facets.shape[free], indices[free], ramps)
-        kept = order[~free[order]]
-        if len(kept):
-            layers += runs(screen[kept], indices[kept], facets.shape[kept], wire[kept], ramps,
-                           scene.canvas.background)
-        shaded = ~wire
-        if shaded.any():
-            silhouette = path_data(*outline.union(screen[shaded])[:2])
-    stats.drawn, stats.paths = len(facets), len(layers)
+    groups = [facet_group(scene, *side, camera, ramps, stats) for side in sides]
+    stats.drawn = sum(len(side[0]) for side in sides)
+    stats.paths = sum(len(layers) for layers, _ in groups)
     description = scene.canvas.description or (
         f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled; "
         f"order: {stats.order or 'none'}; {stats.paths} paths")
     return Picture(scene.canvas.width, scene.canvas.height, scale, hex_color_of(scene.canvas.background),
-                   scene.canvas.title, description, ground, shadow, silhouette, layers)
+                   scene.canvas.title, description, ground, shadow, groups, ground_slot)
 
 
-def drawing_order(scene, facets, camera) -> tuple[np.ndarray, str]:
-    """Back-to-front order of the visible facets, and the method that gives it.
+def facet_group(scene, facets, normals, indices, camera, ramps, stats):
+    """Layers and silhouette of one batch of facets (one side of the ground)."""
+    scale = _scale(scene)
+    screen = grid(camera.project(facets.corners), scale)
+    styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
+    wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
+    silhouette, layers = "", []
+    if one_convex_shape(scene) and scene.order == "auto" and wire.any():
+        stats.order = "cull (one closed convex shape)"
+        layers = wire_edges(screen, ramps[0])
+    elif len(facets):
+        free, sequence, parents, stats.order = arrange(scene, facets, normals, camera, scale)
+        free &= ~wire
+        layers = bands(screen[free], facets.shape[free], indices[free], ramps)
+        if len(parents):
+            layers += runs(grid(camera.project(sequence), scale), indices[parents], facets.shape[parents],
+                           wire[parents], ramps, scene.canvas.background)
+        shaded = ~wire
+        if one_convex_shape(scene):
+            # The bands of one convex shape cover its projection: their hull.
+            loop = outline.hull(screen.reshape(-1, 2))
+            silhouette = path_data(loop, [0, len(loop)])
+        elif shaded.any():
+            silhouette = path_data(*outline.union(screen[shaded])[:2])
+    return layers, silhouette
 
-    One closed convex shape needs no order at all (its front facets never
-    overlap); anything else is sorted by the painter's rule on the mean
-    depth of each facet's corners.
+
+def arrange(scene, facets, normals, camera, scale):
+    """Which facets need an order, and that order, by the scene's method.
+
+    Returns ``(free, sequence, parents, description)``: ``free`` (n,) marks
+    facets that overlap no other (drawn in any order, as colour bands);
+    ``sequence`` (m, K, 3) holds the others, or their fragments, back to
+    front, and ``parents`` (m,) the facet of each.
+
+    * one closed convex shape (``auto``): culling alone, nothing to order;
+    * ``painter``: the seed's sort on each facet's mean depth;
+    * ``given``: the order the shapes made the facets in;
+    * ``auto`` otherwise, and ``exact``: :func:`svgfacets.visibility.exact_order`,
+      proven for every overlapping pair, splitting only facets in cycles.
     """
-    if scene.order == "given":
-        return np.arange(len(facets)), "given (the facets' own order)"
+    n = len(facets)
     if scene.order == "auto" and one_convex_shape(scene):
-        return np.arange(len(facets)), "cull (one closed convex shape)"
-    return painter(camera.depth(facets.corners).mean(axis=1)), "painter"
+        return np.ones(n, bool), facets.corners[:0], np.zeros(0, np.int64), "cull (one closed convex shape)"
+    if scene.order in ("painter", "given"):
+        order = (painter(camera.depth(facets.corners).mean(axis=1)) if scene.order == "painter"
+                 else np.arange(n))
+        free = ~overlapping(grid(camera.project(facets.corners), scale))
+        kept = order[~free[order]]
+        name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
+        return free, facets.corners[kept], kept, f"{name}; {int((~free).sum())} of {n} facets overlap others"
+    size = max([s.extent() for s in scene.shapes], default=1.0)
+    ordered = exact_order(facets.corners, camera.project(facets.corners), normals, camera.eye,
+                          camera.depth, size)
+    drawn = int(ordered.free.sum()) + len(ordered.parents)
+    return (ordered.free, ordered.polygons, ordered.parents,
+            f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "
+            f"{ordered.cyclic} in cycles, {ordered.split} split; {drawn} polygons drawn")
 
 
 def draw_list(scene: Scene):
     """The visible facets as drawn: screen polygons (px) and colours, in order.
 
-    Returns ``(screen (n, 4, 2) float, rgb (n, 3) uint8, shape (n,) int,
-    depth (n, 4) float)``; the tests rasterise this independently of the SVG.
+    Returns ``(screen (n, K, 2) float, rgb (n, 3) uint8, shape (n,) int,
+    depth (n, K) float)``: first the facets that overlap nothing, then the
+    ordered ones (or their fragments). The tests rasterise this
+    independently of the SVG.
     """
     facets, normals, two_sided, indices, camera = lit_facets(scene, Stats())
     visible = cull(normals, camera.eye, ~two_sided)
-    facets, indices = facets.take(visible), indices[visible]
-    order, _ = drawing_order(scene, facets, camera)
+    sides, _ = ground_sides(scene, facets.take(visible), normals[visible], indices[visible], camera)
     ramps = np.stack([s.palette(scene.light) for s in scene.shapes])
-    return (camera.project(facets.corners)[order], ramps[facets.shape, indices][order],
-            facets.shape[order], camera.depth(facets.corners)[order])
+    polygons, colors, shapes = [], [], []
+    for facets, normals, indices in sides:
+        free, sequence, parents, _ = arrange(scene, facets, normals, camera, _scale(scene))
+        width = max(facets.corners.shape[1], sequence.shape[1])
+        polygons.append(np.concatenate([_pad_corners(facets.corners[free], width), _pad_corners(sequence, width)]))
+        owners = np.concatenate([np.flatnonzero(free), parents])
+        colors.append(ramps[facets.shape[owners], indices[owners]])
+        shapes.append(facets.shape[owners])
+    width = max(p.shape[1] for p in polygons)
+    polygons = np.concatenate([_pad_corners(p, width) for p in polygons])
+    return (camera.project(polygons), np.concatenate(colors), np.concatenate(shapes), camera.depth(polygons))
+
+
+def _pad_corners(corners: np.ndarray, width: int) -> np.ndarray:
+    if corners.shape[1] == width:
+        return corners
+    pad = np.repeat(corners[:, -1:], width - corners.shape[1], axis=1)
+    return np.concatenate([corners, pad], axis=1)
 
 
 def bands(screen, shape, indices, ramps) -> list[Layer]:

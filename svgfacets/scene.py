@@ -19,9 +19,10 @@ from .validate import SceneError, check_budget, choice, number, text, unknown_ke
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
 #: Drawing orders: "auto" (culling alone for one closed convex shape, else
-#: the painter's sort), "painter" (always sort), "given" (the facets' own
-#: order, e.g. the pyramids' recursion).
-ORDERS = ("auto", "painter", "given")
+#: the exact order), "exact" (proven for every overlapping pair, splitting
+#: facets in cycles), "painter" (the seed's sort on mean depth), "given" (the
+#: facets' own order, e.g. the pyramids' recursion).
+ORDERS = ("auto", "exact", "painter", "given")
 
 
 def _set(obj, name, value):

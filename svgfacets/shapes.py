@@ -361,6 +361,114 @@ class Pyramids(Shape):
         return place(corners, self.center, self.rotate)
 
 
+@dataclass(frozen=True)
+class Box(Shape):
+    """A rectangular box of ``size = [sx, sy, sz]`` centred on ``center``."""
+
+    size: tuple = (1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("size", vector(self.size, "size", 3, low=0, low_open=True))
+
+    def facet_count(self) -> int:
+        return 6
+
+    def extent(self) -> float:
+        return float(max(self.size))
+
+    def corners(self) -> np.ndarray:
+        half = np.asarray(self.size) / 2
+        cube = np.array([[[-1, -1, -1], [-1, 1, -1], [1, 1, -1], [1, -1, -1]],     # bottom, normal -z
+                         [[-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]],         # top
+                         [[-1, -1, -1], [1, -1, -1], [1, -1, 1], [-1, -1, 1]],     # -y
+                         [[1, 1, -1], [-1, 1, -1], [-1, 1, 1], [1, 1, 1]],         # +y
+                         [[-1, 1, -1], [-1, -1, -1], [-1, -1, 1], [-1, 1, 1]],     # -x
+                         [[1, -1, -1], [1, 1, -1], [1, 1, 1], [1, -1, 1]]], float)  # +x
+        return place(cube * half, self.center, self.rotate)
+
+
+@dataclass(frozen=True)
+class Mesh(Shape):
+    """Any mesh: ``vertices`` (V, 3) and ``faces``, lists of vertex indices.
+
+    Faces run counter-clockwise seen from outside and must be planar and
+    convex; a face of more than 4 corners is cut into a fan. ``closed =
+    true`` culls back faces; an open mesh is two-sided. A closed mesh whose
+    every vertex lies behind every face's plane is convex and needs no order.
+    """
+
+    vertices: object = ()
+    faces: object = ()
+    closed: bool = True
+
+    def __post_init__(self):
+        self._check_common()
+        vertices = np.asarray(self.vertices, dtype=float) if len(self.vertices) else np.zeros((0, 3))
+        if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) < 3:
+            raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points")
+        if not np.all(np.isfinite(vertices)):
+            raise SceneError("vertices", "must be finite numbers")
+        faces = []
+        for i, face in enumerate(self.faces):
+            if isinstance(face, (str, bytes)) or not hasattr(face, "__len__") or len(face) < 3:
+                raise SceneError(f"faces[{i}]", "must list at least 3 vertex indices")
+            indices = [number(v, f"faces[{i}][{j}]", low=0, high=len(vertices) - 1, integer=True)
+                       for j, v in enumerate(face)]
+            faces.append(tuple(indices))
+        if not faces:
+            raise SceneError("faces", "must list at least one face")
+        if not isinstance(self.closed, bool):
+            raise SceneError("closed", f"must be true or false, got {self.closed!r}")
+        self._set("vertices", tuple(map(tuple, vertices.tolist())))
+        self._set("faces", tuple(faces))
+        check_budget("faces", self.facet_count())
+
+    def facet_count(self) -> int:
+        return sum((len(f) - 1) // 2 for f in self.faces)
+
+    def extent(self) -> float:
+        return float(np.abs(np.asarray(self.vertices)).max())
+
+    @property
+    def convex(self) -> bool:
+        if not self.closed or len(self.faces) * len(self.vertices) > 1_000_000:
+            return False
+        corners = self.corners() - np.asarray(self.center)
+        normals = np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
+        points = np.asarray(self.vertices)
+        if any(self.rotate):
+            from .geometry import rotation
+            points = points @ rotation(self.rotate).T
+        heights = np.einsum("fd,vd->fv", normals, points) - np.einsum("fd,fd->f", normals, corners[:, 0])[:, None]
+        return bool(np.all(heights <= 1e-9 * self.extent() * np.linalg.norm(normals, axis=1)[:, None]))
+
+    def corners(self) -> np.ndarray:
+        vertices = np.asarray(self.vertices)
+        quads = []
+        for face in self.faces:
+            # A fan of quads (a last triangle repeats its corner) covers the face.
+            k = 1
+            while k < len(face) - 1:
+                piece = [face[0], *face[k:k + 3]]
+                quads.append(piece + [piece[-1]] * (4 - len(piece)))
+                k += 2 if len(face) - k > 2 else 1
+        corners = vertices[np.asarray(quads)]
+        return place(corners.copy(), self.center, self.rotate)
+
+
+def mesh(vertices, faces, **params) -> Mesh:
+    """A mesh from numpy arrays or lists: ``vertices`` (V, 3), ``faces`` index lists."""
+    vertices = np.asarray(vertices, dtype=float)
+    faces = [list(map(int, f)) for f in np.asarray(faces, dtype=object)] if not isinstance(faces, list) else faces
+    return Mesh(vertices=vertices.tolist(), faces=faces, **params)
+
+
+def box(**params) -> Box:
+    """A box; see :class:`Box`."""
+    return Box(**params)
+
+
 SEED_SURFACE = "exp(-x*x - y*y) * cos(0.5*(x*x + y*y))"
 
 
@@ -464,8 +572,8 @@ class Revolution(Shape):
         return place(revolve(np.column_stack([r, z]), around).reshape(-1, 4, 3), self.center, self.rotate)
 
 
-KINDS = {"sphere": Sphere, "torus": Torus, "surface": Surface, "revolution": Revolution,
-         "revolve": Revolve, "lampshade": Lampshade, "pyramids": Pyramids}
+KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,
+         "revolution": Revolution, "revolve": Revolve, "lampshade": Lampshade, "pyramids": Pyramids}
 
 
 def sphere(**params) -> Sphere:

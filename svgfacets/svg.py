@@ -126,8 +126,8 @@ class Picture:
     description: str
     ground: Layer | None = None
     shadow: Layer | None = None     # clipped to the ground
-    silhouette: str = ""            # clips the underlay
-    layers: list = field(default_factory=list)
+    groups: list = field(default_factory=list)   # (layers, silhouette) batches, back to front
+    ground_slot: int = 0            # how many groups come before the ground
 
 
 def to_svg(picture: Picture) -> str:
@@ -137,38 +137,53 @@ def to_svg(picture: Picture) -> str:
     drawing.viewbox(0, 0, picture.width * s, picture.height * s)
     drawing.set_desc(title=picture.title, desc=picture.description or None)
     drawing.add(drawing.rect(size=(picture.width * s, picture.height * s), fill=picture.background))
-    if picture.ground is not None:
-        drawing.add(drawing.path(d=picture.ground.d, fill=picture.ground.fill))
-        if picture.shadow is not None and picture.shadow.d:
-            clip = drawing.defs.add(drawing.clipPath(id="ground"))
-            clip.add(drawing.path(d=picture.ground.d))
-            drawing.add(drawing.path(d=picture.shadow.d, fill=picture.shadow.fill,
-                                     clip_path="url(#ground)"))
-    if picture.layers:
-        # A paint used by several paths becomes a CSS class (named in order
-        # of first use), so those paths carry `class="c3"`, not their colours
-        # again; a paint used once stays in the path's attributes, cheaper.
-        paints = [_paint(layer, s) for layer in picture.layers]
-        uses = Counter(paints)
-        classes = {}
-        for paint in paints:
-            if uses[paint] > 1 and paint not in classes:
-                classes[paint] = f"c{len(classes)}"
-        if classes:
-            drawing.embed_stylesheet("".join(f".{name}{{{paint}}}" for paint, name in classes.items()))
-        facets = drawing.defs.add(drawing.g(id="facets"))
-        for layer, paint in zip(picture.layers, paints):
-            if paint in classes:
-                facets.add(drawing.path(d=layer.d, class_=classes[paint]))
-            else:
-                facets.add(drawing.path(d=layer.d, **_attributes(layer, s)))
-        if UNDERLAY_WIDTH and picture.silhouette and any(layer.width is None for layer in picture.layers):
-            clip = drawing.defs.add(drawing.clipPath(id="silhouette"))
-            clip.add(drawing.path(d=picture.silhouette))
-            drawing.add(drawing.use("#facets", stroke_width=_number(UNDERLAY_WIDTH * s),
-                                    stroke_linejoin="round", clip_path="url(#silhouette)"))
-        drawing.add(drawing.use("#facets", stroke_width="0"))
+    for slot, (layers, silhouette) in enumerate(picture.groups):
+        if slot == picture.ground_slot:
+            _ground(drawing, picture)
+        _facets(drawing, layers, silhouette, s, "" if slot == 0 else f"{slot}")
+    if picture.ground_slot >= len(picture.groups):
+        _ground(drawing, picture)
     return drawing.tostring()
+
+
+def _ground(drawing, picture: Picture) -> None:
+    """The ground, and the shadow clipped to it."""
+    if picture.ground is None:
+        return
+    drawing.add(drawing.path(d=picture.ground.d, fill=picture.ground.fill))
+    if picture.shadow is not None and picture.shadow.d:
+        clip = drawing.defs.add(drawing.clipPath(id="ground"))
+        clip.add(drawing.path(d=picture.ground.d))
+        drawing.add(drawing.path(d=picture.shadow.d, fill=picture.shadow.fill, clip_path="url(#ground)"))
+
+
+def _facets(drawing, layers, silhouette: str, s: int, suffix: str) -> None:
+    """Facet paths defined once, drawn as the underlay then exactly (see the module doc)."""
+    if not layers:
+        return
+    # A paint used by several paths becomes a CSS class (named in order
+    # of first use), so those paths carry `class="c3"`, not their colours
+    # again; a paint used once stays in the path's attributes, cheaper.
+    paints = [_paint(layer, s) for layer in layers]
+    uses = Counter(paints)
+    classes = {}
+    for paint in paints:
+        if uses[paint] > 1 and paint not in classes:
+            classes[paint] = f"c{suffix}{'-' if suffix else ''}{len(classes)}"
+    if classes:
+        drawing.embed_stylesheet("".join(f".{name}{{{paint}}}" for paint, name in classes.items()))
+    group = drawing.defs.add(drawing.g(id=f"facets{suffix}"))
+    for layer, paint in zip(layers, paints):
+        if paint in classes:
+            group.add(drawing.path(d=layer.d, class_=classes[paint]))
+        else:
+            group.add(drawing.path(d=layer.d, **_attributes(layer, s)))
+    if UNDERLAY_WIDTH and silhouette and any(layer.width is None for layer in layers):
+        clip = drawing.defs.add(drawing.clipPath(id=f"silhouette{suffix}"))
+        clip.add(drawing.path(d=silhouette))
+        drawing.add(drawing.use(f"#facets{suffix}", stroke_width=_number(UNDERLAY_WIDTH * s),
+                                stroke_linejoin="round", clip_path=f"url(#silhouette{suffix})"))
+    drawing.add(drawing.use(f"#facets{suffix}", stroke_width="0"))
 
 
 def _attributes(layer: Layer, scale: int) -> dict:

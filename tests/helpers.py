@@ -173,10 +173,17 @@ def sphere_figure_classes(scene, view, scale=1):
     rel_g = point - center
     off_axis = np.linalg.norm(rel_g - (rel_g @ s)[..., None] * s, axis=-1)
     shadowed = (off_axis < radius) & ((rel_g @ s) < 0)
+    # Whichever surface the pixel's ray meets first is seen: the sphere's
+    # entry point, or the ground polygon (depth = -eye . point).
+    sphere_depth = np.where(on_sphere, -(center @ eye) - np.sqrt(np.maximum(radius ** 2 - miss ** 2, 0)), np.inf)
+    ground_depth = np.where(inside_ground & (abs(eye[2]) > 1e-12), -t, np.inf)
+    sees_sphere = on_sphere & (sphere_depth < ground_depth)
+    sees_ground = inside_ground & ~sees_sphere
     classes = np.zeros(on_sphere.shape, dtype=np.int64)
-    classes[inside_ground] = 2
-    classes[inside_ground & shadowed] = 3
-    classes[on_sphere] = 1
+    classes[sees_ground] = 2
+    if eye[2] >= 0:
+        classes[sees_ground & shadowed] = 3      # the shadow lies on the ground's upper side
+    classes[sees_sphere] = 1
     zoom = view.zoom * scale
     # Lower bounds of each pixel's distance (px) to each boundary: a ground
     # vector shrinks on screen by at most sin(alpha) = eye_z, and the
@@ -185,7 +192,16 @@ def sphere_figure_classes(scene, view, scale=1):
     d_sphere = np.abs(miss - radius) * zoom
     d_shadow = np.abs(off_axis - radius) * zoom * foreshortening
     d_ground = ground_edge * zoom * foreshortening
-    distance = np.minimum(d_sphere, np.where(on_sphere, np.inf, np.minimum(d_shadow, d_ground)))
+    # Where the sphere passes through the ground plane they meet on a circle:
+    # a bound of the distance to it through the height of the sphere's
+    # visible point above the plane (the sphere's surface rises at most as
+    # steeply as it turns edge-on, so this is a lower bound only where the
+    # entry point is not near the silhouette, which d_sphere covers).
+    entry = line + sphere_depth[..., None] * -eye
+    height = np.where(on_sphere, np.abs(entry[..., 2] - ground.z), np.inf)
+    d_meet = height * zoom * foreshortening
+    distance = np.minimum.reduce([d_sphere, np.where(sees_sphere, np.inf, d_shadow), d_ground,
+                                  np.where(inside_ground & on_sphere, d_meet, np.inf)])
     return classes, distance
 
 

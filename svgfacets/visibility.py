@@ -1,0 +1,389 @@
+"""Exact hidden surfaces: an order proven right for every pair of facets that overlap.
+
+The painter's sort compares one depth per facet; it is wrong when facets
+overlap cyclically, cross, or when a long facet is farther by its centre
+yet in front where it overlaps a small one. Here the order comes from the
+pairs that actually overlap on screen:
+
+1. :func:`svgfacets.ordering.overlap_pairs` finds them (sweep + separating
+   axes); facets in no pair can be drawn at any time.
+2. For each pair, the overlap polygon (one facet clipped by the other's
+   edges) is found, and the two facets' depths are compared at its
+   corners: the farther facet must be drawn first. If the difference
+   changes sign inside the overlap, the facets cross.
+3. The constraints form a graph. Its acyclic part is ordered by peeling
+   facets with no unmet constraint, whole arrays at a time (Kahn). What is
+   left holds the cycles: its strongly connected components are found
+   (Tarjan), and only the facets of a component with more than one facet,
+   or of a crossing pair, are split, by a small BSP tree (Fuchs, Kedem and
+   Naylor) built over that component alone.
+
+Tolerances are relative to the scene's size (``scale``), so a scene scaled
+by 1e-6 or 1e6 is ordered the same way.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+
+from .ordering import overlap_pairs
+
+#: Relative tolerance (times the scene's size) of every side-of-plane test.
+RELATIVE_TOLERANCE = 1e-9
+
+
+@dataclass
+class Ordered:
+    """The outcome of :func:`exact_order`.
+
+    Attributes
+    ----------
+    free : (n,) bool
+        Facets that overlap no other: drawn in any order.
+    polygons : (m, K, 3) float
+        The other facets, or their fragments, in drawing order (back to
+        front); a short polygon repeats its last corner.
+    parents : (m,) int
+        The facet each polygon comes from (fragments keep their parent's
+        colour and shape).
+    pairs, cyclic, split : int
+        Overlapping pairs, facets in cycles, facets split.
+    """
+
+    free: np.ndarray
+    polygons: np.ndarray
+    parents: np.ndarray
+    pairs: int = 0
+    cyclic: int = 0
+    split: int = 0
+
+
+def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, eye: np.ndarray,
+                depth_of, scale: float) -> Ordered:
+    """Order facets exactly.
+
+    Parameters
+    ----------
+    corners : (n, k, 3) float
+        The visible facets (planar, convex).
+    screen : (n, k, 2) float
+        Their projection, px.
+    normals : (n, 3) float
+        Unit normals, turned towards the eye.
+    eye : (3,) float
+        Unit vector towards the eye.
+    depth_of : callable
+        World points ``(..., 3)`` -> depth ``(...)`` (larger = farther).
+    scale : float
+        The scene's size, for tolerances.
+    """
+    n = len(corners)
+    tolerance = RELATIVE_TOLERANCE * scale
+    pairs = overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
+    if pairs is None:
+        raise MemoryError("too many overlapping candidates for the exact order; use order = 'painter'")
+    a, b = pairs
+    free = np.ones(n, dtype=bool)
+    free[a] = free[b] = False
+    if len(a) == 0:
+        return Ordered(free, np.zeros((0, corners.shape[1], 3)), np.zeros(0, np.int64))
+    behind, front, crossing = _pair_constraints(corners, screen, normals, eye, depth_of, a, b, tolerance)
+    involved = np.flatnonzero(~free)
+    key = depth_of(corners).mean(axis=1)
+    order, cycles = _peel(n, behind, front, involved, key)
+    pieces, parents = [], []
+    cyclic = split = 0
+    if len(cycles):
+        components = _components(cycles, behind, front, crossing)
+    else:
+        components = []
+    # The peeled prefix, then the components in topological order.
+    for index in order:
+        pieces.append(corners[index])
+        parents.append(index)
+    for component in components:
+        if len(component) == 1 and not crossing.get(component[0], False):
+            pieces.append(corners[component[0]])
+            parents.append(component[0])
+            continue
+        cyclic += len(component)
+        fragments, owners = _bsp_order(component, corners, normals, eye, tolerance, scale)
+        split += int(np.sum(np.bincount(owners) > 1))
+        pieces.extend(fragments)
+        parents.extend(owners)
+    width = max(len(p) for p in pieces)
+    polygons = np.stack([_pad(p, width) for p in pieces])
+    return Ordered(free, polygons, np.asarray(parents, dtype=np.int64), len(a), cyclic, split)
+
+
+def _pad(polygon: np.ndarray, width: int) -> np.ndarray:
+    if len(polygon) == width:
+        return polygon
+    return np.concatenate([polygon, np.repeat(polygon[-1:], width - len(polygon), axis=0)])
+
+
+# --------------------------------------------------------------------------
+# Pair constraints
+
+
+def _pair_constraints(corners, screen, normals, eye, depth_of, a, b, tolerance):
+    """Directed constraints ``behind[i] -> front[i]`` and crossing facets."""
+    overlap = _clip_convex(screen[a], screen[b])
+    # Depth of each facet's plane along the eye ray through a screen point:
+    # the ray meets plane N.(p - p0) = 0 at depth N.(q - p0) / (N.eye) for q
+    # the ray's point of depth 0; q is affine in the screen position.
+    da = _plane_depth(corners[a], normals[a], eye, depth_of, screen[a], overlap)
+    db = _plane_depth(corners[b], normals[b], eye, depth_of, screen[b], overlap)
+    difference = da - db          # > 0: a farther
+    high = difference.max(axis=1)
+    low = difference.min(axis=1)
+    a_behind = (low >= -tolerance) & (high > tolerance)
+    b_behind = (high <= tolerance) & (low < -tolerance)
+    crosses = (high > tolerance) & (low < -tolerance)
+    behind = np.concatenate([a[a_behind], b[b_behind], a[crosses], b[crosses]])
+    front = np.concatenate([b[a_behind], a[b_behind], b[crosses], a[crosses]])
+    crossing = {int(i): True for i in np.concatenate([a[crosses], b[crosses]])}
+    return behind, front, crossing
+
+
+def _plane_depth(corners, normals, eye, depth_of, screen, points):
+    """Depth of each facet's plane under screen points ``(m, P, 2)``."""
+    # Fit depth = c0 u + c1 v + c2 on the facet's own corners (an affine map
+    # under the parallel projection; exact for a planar facet).
+    depth = depth_of(corners)
+    u, v = screen[..., 0], screen[..., 1]
+    design = np.stack([u, v, np.ones_like(u)], axis=-1)
+    normal = np.einsum("mki,mkj->mij", design, design)
+    right = np.einsum("mki,mk->mi", design, depth)
+    coefficients = np.linalg.solve(normal + 1e-300 * np.eye(3), right[..., None])[..., 0]
+    return (coefficients[:, None, 0] * points[..., 0] + coefficients[:, None, 1] * points[..., 1]
+            + coefficients[:, None, 2])
+
+
+def _clip_convex(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
+    """``subject`` clipped by each edge of ``clip`` (both convex, (m, k, 2)).
+
+    Returns (m, K, 2) corners of the overlap; an empty overlap keeps some
+    point of the subject (its depth comparison is then harmless: such pairs
+    come only from the separating-axis slack).
+    """
+    x, y = clip[..., 0], clip[..., 1]
+    sign = np.sign((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))
+    result = subject
+    for i in range(clip.shape[1]):
+        start, end = clip[:, i], clip[:, (i + 1) % clip.shape[1]]
+        edge = end - start
+        inward = sign[:, None] * np.stack([-edge[:, 1], edge[:, 0]], axis=-1)
+        offset = -(inward * start).sum(axis=1)
+        result = _clip_halfplane(result, inward, offset)
+    return result
+
+
+def _clip_halfplane(polygons, normal, offset):
+    """Keep ``normal . p + offset >= 0`` of (m, K, 2) polygons -> (m, K + 1, 2)."""
+    m, k, _ = polygons.shape
+    start, end = polygons, np.roll(polygons, -1, axis=1)
+    s_value = (normal[:, None, :] * start).sum(-1) + offset[:, None]
+    e_value = (normal[:, None, :] * end).sum(-1) + offset[:, None]
+    s_in, e_in = s_value >= 0, e_value >= 0
+    span = s_value - e_value
+    t = np.divide(s_value, span, out=np.zeros_like(span), where=span != 0)
+    cut = start + t[..., None] * (end - start)
+    first = np.where(s_in[..., None], start, cut)
+    first_ok = s_in | (s_in != e_in)
+    second_ok = s_in & ~e_in
+    points = np.stack([first, cut], axis=2).reshape(m, 2 * k, 2)
+    valid = np.stack([first_ok, second_ok], axis=2).reshape(m, 2 * k)
+    order = np.argsort(~valid, axis=1, kind="stable")
+    points = np.take_along_axis(points, order[..., None], axis=1)
+    count = valid.sum(axis=1)
+    # Nothing kept: fall back to the subject's first corner.
+    points = np.where((count == 0)[:, None, None], polygons[:, :1], points)
+    count = np.maximum(count, 1)
+    keep = int(count.max())        # at most k + 1 for a convex polygon
+    last = np.take_along_axis(points, (count - 1)[:, None, None], axis=1)
+    slots = np.arange(2 * k)[None, :] >= count[:, None]
+    points = np.where(slots[..., None], last, points)
+    return points[:, :keep]
+
+
+# --------------------------------------------------------------------------
+# The graph
+
+
+def _peel(n, behind, front, involved, key):
+    """Kahn's algorithm, a frontier at a time; returns (order, stalled nodes)."""
+    indegree = np.bincount(front, minlength=n)
+    by_source = np.argsort(behind, kind="stable")
+    sources, targets = behind[by_source], front[by_source]
+    starts = np.searchsorted(sources, np.arange(n + 1))
+    alive = np.zeros(n, dtype=bool)
+    alive[involved] = True
+    order = []
+    frontier = involved[indegree[involved] == 0]
+    while len(frontier):
+        frontier = frontier[np.lexsort((frontier, -key[frontier]))]      # farther first among equals
+        order.append(frontier)
+        alive[frontier] = False
+        lengths = starts[frontier + 1] - starts[frontier]
+        edges = np.repeat(starts[frontier], lengths) + (
+            np.arange(lengths.sum()) - np.repeat(np.cumsum(lengths) - lengths, lengths))
+        hit = targets[edges]
+        np.subtract.at(indegree, hit, 1)
+        candidates = np.unique(hit)
+        frontier = candidates[alive[candidates] & (indegree[candidates] == 0)]
+    order = np.concatenate(order) if order else np.zeros(0, np.int64)
+    return order, np.flatnonzero(alive)
+
+
+def _components(nodes, behind, front, crossing):
+    """Strongly connected components of the stalled subgraph, in topological order.
+
+    Tarjan's algorithm, iterative; a Python loop over the facets caught in
+    or behind cycles only (the rest were peeled by whole arrays).
+    """
+    members = set(int(v) for v in nodes)
+    successors = {v: [] for v in members}
+    for s, t in zip(behind.tolist(), front.tolist()):
+        if s in members and t in members:
+            successors[s].append(t)
+    index, low, on_stack, stack, result = {}, {}, set(), [], []
+    counter = 0
+    for root in sorted(members):
+        if root in index:
+            continue
+        work = [(root, iter(successors[root]))]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, children = work[-1]
+            advanced = False
+            for child in children:
+                if child not in index:
+                    index[child] = low[child] = counter
+                    counter += 1
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(successors[child])))
+                    advanced = True
+                    break
+                if child in on_stack:
+                    low[node] = min(low[node], index[child])
+            if advanced:
+                continue
+            work.pop()
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    member = stack.pop()
+                    on_stack.discard(member)
+                    component.append(member)
+                    if member == node:
+                        break
+                result.append(sorted(component))
+    # Tarjan emits components in reverse topological order.
+    return result[::-1]
+
+
+# --------------------------------------------------------------------------
+# BSP over one component
+
+
+def _bsp_order(component, corners, normals, eye, tolerance, scale):
+    """Fragments of the component's facets, back to front, by a BSP tree."""
+    polygons = [(_unique_corners(corners[i]), i) for i in component]
+    minimum_area = (1e-7 * scale) ** 2
+    out_polygons, out_owners = [], []
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, 10_000))
+    try:
+        _bsp(polygons, normals, eye, tolerance, minimum_area, out_polygons, out_owners)
+    finally:
+        sys.setrecursionlimit(limit)
+    return out_polygons, out_owners
+
+
+def _bsp(polygons, normals, eye, tolerance, minimum_area, out_polygons, out_owners):
+    if not polygons:
+        return
+    if len(polygons) == 1:
+        out_polygons.append(polygons[0][0])
+        out_owners.append(polygons[0][1])
+        return
+    # The splitter that cuts the fewest others (ties: the first).
+    best, best_cuts = 0, None
+    for i, (polygon, owner) in enumerate(polygons[:16]):
+        n, p0 = normals[owner], polygon[0]
+        cuts = 0
+        for other, _ in polygons:
+            d = (other - p0) @ n
+            if d.max() > tolerance and d.min() < -tolerance:
+                cuts += 1
+        if best_cuts is None or cuts < best_cuts:
+            best, best_cuts = i, cuts
+    splitter, owner = polygons[best]
+    n, p0 = normals[owner], splitter[0]
+    front, back, coplanar = [], [], [(splitter, owner)]
+    for i, (polygon, who) in enumerate(polygons):
+        if i == best:
+            continue
+        d = (polygon - p0) @ n
+        if d.max() <= tolerance and d.min() >= -tolerance:
+            coplanar.append((polygon, who))
+        elif d.min() >= -tolerance:
+            front.append((polygon, who))
+        elif d.max() <= tolerance:
+            back.append((polygon, who))
+        else:
+            ahead, behind = _split(polygon, d, tolerance)
+            if _area(ahead) > minimum_area:
+                front.append((ahead, who))
+            if _area(behind) > minimum_area:
+                back.append((behind, who))
+    facing = float(n @ eye)
+    # The eye is on the front side when the normal leans towards it: draw the
+    # back side first. (Edge-on: the sides cannot overlap on screen.)
+    first, last = (back, front) if facing >= 0 else (front, back)
+    _bsp(first, normals, eye, tolerance, minimum_area, out_polygons, out_owners)
+    for polygon, who in coplanar:
+        out_polygons.append(polygon)
+        out_owners.append(who)
+    _bsp(last, normals, eye, tolerance, minimum_area, out_polygons, out_owners)
+
+
+def _split(polygon, d, tolerance):
+    """Split a convex polygon by the plane of signed distances ``d``."""
+    ahead, behind = [], []
+    count = len(polygon)
+    for i in range(count):
+        j = (i + 1) % count
+        p, q, dp, dq = polygon[i], polygon[j], d[i], d[j]
+        if dp >= -tolerance:
+            ahead.append(p)
+        if dp <= tolerance:
+            behind.append(p)
+        if (dp > tolerance and dq < -tolerance) or (dp < -tolerance and dq > tolerance):
+            point = p + (dp / (dp - dq)) * (q - p)
+            ahead.append(point)
+            behind.append(point)
+    return np.array(ahead), np.array(behind)
+
+
+def _area(polygon) -> float:
+    if len(polygon) < 3:
+        return 0.0
+    local = polygon - polygon.mean(axis=0)
+    return 0.5 * float(np.linalg.norm(np.cross(local, np.roll(local, -1, axis=0)).sum(axis=0)))
+
+
+def _unique_corners(polygon):
+    keep = np.any(polygon != np.roll(polygon, 1, axis=0), axis=1)
+    return polygon[keep] if keep.any() else polygon[:1]
