@@ -156,7 +156,14 @@ def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
         if camera.eye[2] < 0:
             shadow = None                       # the shadow lies on the side not seen
     ramps = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
-    groups = [facet_group(scene, *side, camera, ramps, stats) for side in sides]
+    groups, methods = [], []
+    for side in sides:
+        groups.append(facet_group(scene, *side, camera, ramps, stats))
+        methods.append(stats.order)
+    if len(sides) > 1:
+        # Name each side: the far side of the ground is drawn first.
+        names = ("below the ground", "above the ground") if camera.eye[2] >= 0 else ("above the ground", "below the ground")
+        stats.order = " | ".join(f"{name}: {method}" for name, method in zip(names, methods))
     stats.drawn = sum(len(side[0]) for side in sides)
     stats.paths = sum(len(layers) for layers, _ in groups)
     description = scene.canvas.description or (
