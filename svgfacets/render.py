@@ -41,6 +41,7 @@ def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float 
     True
     """
     stats = stats if stats is not None else Stats()
+    scene = resolve_tolerances(scene)
     facets, normals, two_sided, indices, camera = lit_facets(scene, stats)
     shadow = shadow_layer(scene, facets, normals, two_sided, camera)
     visible = cull(normals, camera.eye, ~two_sided)
@@ -51,6 +52,21 @@ def render(scene: Scene, path=None, *, stats: Stats | None = None, scale: float 
     if path is not None:
         write_output(text, path, scale=scale)
     return text
+
+
+def resolve_tolerances(scene: Scene) -> Scene:
+    """Shapes given a ``tolerance`` (px) get the step counts that meet it.
+
+    The zoom comes from the camera, or from fitting the shapes as given
+    (their counts only matter here through the fitted size).
+    """
+    if not any(s.tolerance is not None or s.shading_tolerance is not None for s in scene.shapes):
+        return scene
+    zoom = scene.camera.zoom
+    if zoom is None:
+        facets, _ = facets_and_normals(scene, Stats())
+        zoom = resolve_view(scene, facets).zoom
+    return scene.replace(shapes=tuple(s.for_zoom(zoom, scene.light) for s in scene.shapes))
 
 
 def lit_facets(scene: Scene, stats: Stats):
@@ -241,6 +257,7 @@ def draw_list(scene: Scene):
     ordered ones (or their fragments). The tests rasterise this
     independently of the SVG.
     """
+    scene = resolve_tolerances(scene)
     facets, normals, two_sided, indices, camera = lit_facets(scene, Stats())
     visible = cull(normals, camera.eye, ~two_sided)
     sides, _ = ground_sides(scene, facets.take(visible), normals[visible], indices[visible], camera)

@@ -9,7 +9,7 @@ that they equal the seed's ``(k + NN + 1) % NNN`` numbering.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -28,14 +28,26 @@ class Shape:
     ramp: object = "red"
     style: str = "shaded"
     rotate: tuple = (0.0, 0.0, 0.0)
+    tolerance: float | None = None
+    shading_tolerance: float | None = None
 
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
+
+    def for_zoom(self, zoom: float, light) -> "Shape":
+        """The shape with step counts chosen for ``tolerance`` at ``zoom`` px per unit.
+
+        Shapes without a tolerance rule return themselves.
+        """
+        return self
 
     def _check_common(self):
         self._set("center", vector(self.center, "center", 3))
         self._set("rotate", vector(self.rotate, "rotate", 3))
         self._set("style", choice(self.style, "style", STYLES))
+        for name in ("tolerance", "shading_tolerance"):
+            if getattr(self, name) is not None:
+                self._set(name, number(getattr(self, name), name, low=0, low_open=True))
         if not isinstance(self.ramp, (str, list, tuple)):
             raise SceneError("ramp", f"must be a ramp name or a list of colour stops, got {self.ramp!r}")
         ramp = self.ramp if isinstance(self.ramp, str) else tuple(
@@ -93,6 +105,20 @@ class Sphere(Shape):
     def facet_count(self) -> int:
         return self.meridians * (self.parallels + 2)
 
+    def for_zoom(self, zoom, light):
+        if self.tolerance is None and self.shading_tolerance is None:
+            return self
+        # The polyhedron is inscribed: a facet's centre lies inside the sphere
+        # by about the sum of the sagittas of its two edge directions, so each
+        # direction gets half the tolerance.
+        around = steps_for(self.radius * zoom, self.tolerance / 2) if self.tolerance else 3
+        along = max(1, -(-steps_for(self.radius * zoom, self.tolerance / 2) // 2) - 1) if self.tolerance else 1
+        if self.shading_tolerance is not None:
+            angle = self.shading_tolerance / max(light.diffuse, 1e-9)     # |d index / d angle| <= diffuse
+            around = max(around, int(np.ceil(2 * np.pi / angle)))
+            along = max(along, int(np.ceil(np.pi / angle)) - 1)
+        return replace(self, meridians=around, parallels=along, tolerance=None, shading_tolerance=None)
+
     @property
     def cap_degrees(self) -> float:
         return 90.0 / (self.parallels + 1) if self.cap is None else self.cap
@@ -144,6 +170,19 @@ class Torus(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
 
+    def for_zoom(self, zoom, light):
+        if self.tolerance is None and self.shading_tolerance is None:
+            return self
+        around, tube = 3, 3
+        if self.tolerance:
+            around = steps_for((self.major_radius + self.minor_radius) * zoom, self.tolerance / 2)
+            tube = steps_for(self.minor_radius * zoom, self.tolerance / 2)
+        if self.shading_tolerance is not None:
+            angle = self.shading_tolerance / max(light.diffuse, 1e-9)
+            around = max(around, int(np.ceil(2 * np.pi / angle)))
+            tube = max(tube, int(np.ceil(2 * np.pi / angle)))
+        return replace(self, steps=(around, tube), tolerance=None, shading_tolerance=None)
+
     def extent(self) -> float:
         return self.major_radius + self.minor_radius
 
@@ -160,6 +199,32 @@ class Torus(Shape):
         diagonal = np.roll(next_phi, -1, axis=1)
         corners = np.stack([grid, next_phi, diagonal, next_theta], axis=2).reshape(-1, 4, 3)
         return place(corners, self.center, self.rotate)
+
+
+def _second_derivatives(function, xs, ys, samples=201):
+    """Largest |f_xx| and |f_yy| of f over the rectangle, by finite differences."""
+    gx, gy = np.meshgrid(np.linspace(*xs, samples), np.linspace(*ys, samples), indexing="ij")
+    z = np.broadcast_to(function(x=gx, y=gy), gx.shape)
+    hx, hy = (xs[1] - xs[0]) / (samples - 1), (ys[1] - ys[0]) / (samples - 1)
+    fxx = np.abs(np.diff(z, 2, axis=0)).max() / hx ** 2
+    fyy = np.abs(np.diff(z, 2, axis=1)).max() / hy ** 2
+    return float(fxx), float(fyy)
+
+
+def _cells(span: float, curvature: float, tolerance: float) -> int:
+    """Cells over ``span`` so that chords miss a curve of ``curvature`` by <= tolerance."""
+    if curvature <= 0:
+        return 1
+    longest = np.sqrt(8 * tolerance / curvature)
+    return max(1, int(np.ceil(span / longest)))
+
+
+def steps_for(radius_px: float, tolerance_px: float) -> int:
+    """The fewest chords around a circle of ``radius_px`` whose sagitta
+    ``radius (1 - cos(pi / n))`` stays within ``tolerance_px`` (at least 3)."""
+    if tolerance_px >= radius_px:
+        return 3
+    return max(3, int(np.ceil(np.pi / np.arccos(1.0 - tolerance_px / radius_px) - 1e-9)))
 
 
 def revolve(profile, steps: int) -> np.ndarray:
@@ -275,6 +340,12 @@ class Lampshade(Shape):
 
     def facet_count(self) -> int:
         return self.steps[0] * (self.steps[1] + (1 if self.lid else 0))
+
+    def for_zoom(self, zoom, light):
+        if self.tolerance is None:
+            return self
+        around = steps_for(max(self.bottom_radius, self.top_radius) * zoom, self.tolerance)
+        return replace(self, steps=(around, self.steps[1]), tolerance=None, shading_tolerance=None)
 
     def extent(self) -> float:
         return max(self.bottom_radius, self.top_radius, self.height)
@@ -522,6 +593,16 @@ class Surface(Shape):
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
 
+    def for_zoom(self, zoom, light):
+        if self.tolerance is None:
+            return self
+        # A chord of length h on a curve of curvature k (<= |f''|) misses it
+        # by k h^2 / 8: half the tolerance to each direction of the grid.
+        fx, fy = _second_derivatives(_function(self.z, ("x", "y"), self.params, "z"), self.x, self.y)
+        counts = [_cells(span, curvature, self.tolerance / 2 / zoom)
+                  for span, curvature in ((self.x[1] - self.x[0], fx), (self.y[1] - self.y[0], fy))]
+        return replace(self, resolution=tuple(counts), tolerance=None, shading_tolerance=None)
+
     def extent(self) -> float:
         return float(max(map(abs, self.x + self.y)))
 
@@ -561,6 +642,17 @@ class Revolution(Shape):
 
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
+
+    def for_zoom(self, zoom, light):
+        if self.tolerance is None:
+            return self
+        function = _function(self.z, ("r",), self.params, "z")
+        r = np.linspace(0.0, self.radius, 2001)
+        z = np.broadcast_to(_heights(function, "z", ("r",), (r,)), r.shape)
+        curvature = float(np.abs(np.diff(z, 2)).max() / (r[1] - r[0]) ** 2) if len(r) > 2 else 0.0
+        along = _cells(self.radius, curvature, self.tolerance / 2 / zoom)
+        around = steps_for(self.radius * zoom, self.tolerance / 2)
+        return replace(self, steps=(around, along), tolerance=None, shading_tolerance=None)
 
     def extent(self) -> float:
         return self.radius

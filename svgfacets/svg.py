@@ -140,7 +140,8 @@ def to_svg(picture: Picture) -> str:
     for slot, (layers, silhouette) in enumerate(picture.groups):
         if slot == picture.ground_slot:
             _ground(drawing, picture)
-        _facets(drawing, layers, silhouette, s, "" if slot == 0 else f"{slot}")
+        # The nearest batch is "facets"; one beyond the ground is "facets-0".
+        _facets(drawing, layers, silhouette, s, "" if slot == len(picture.groups) - 1 else f"-{slot}")
     if picture.ground_slot >= len(picture.groups):
         _ground(drawing, picture)
     return drawing.tostring()
@@ -169,7 +170,7 @@ def _facets(drawing, layers, silhouette: str, s: int, suffix: str) -> None:
     classes = {}
     for paint in paints:
         if uses[paint] > 1 and paint not in classes:
-            classes[paint] = f"c{suffix}{'-' if suffix else ''}{len(classes)}"
+            classes[paint] = f"c{suffix}{'-' if suffix else ''}{len(classes)}".replace("--", "-")
     if classes:
         drawing.embed_stylesheet("".join(f".{name}{{{paint}}}" for paint, name in classes.items()))
     group = drawing.defs.add(drawing.g(id=f"facets{suffix}"))

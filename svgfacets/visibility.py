@@ -86,6 +86,13 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     if pairs is None:
         raise MemoryError("too many overlapping candidates for the exact order; use order = 'painter'")
     a, b = pairs
+    # A facet seen edge-on projects to a segment: it hides nothing and has no
+    # depth plane on screen, so it takes no part in the order.
+    x, y = screen[..., 0], screen[..., 1]
+    projected = 0.5 * np.abs((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))
+    flat = projected <= 1e-9 * max(1.0, float(np.abs(screen).max(initial=1.0)))
+    keep = ~flat[a] & ~flat[b]
+    a, b = a[keep], b[keep]
     free = np.ones(n, dtype=bool)
     free[a] = free[b] = False
     if len(a) == 0:

@@ -153,7 +153,7 @@ def picture(title="svgfacets", description="a test", layers=None, silhouette="M0
                    description=description,
                    ground=Layer("M0 700l1200 0 0 100-1200 0z", "#00a000"),
                    shadow=Layer("M10 710l100 0 0 50z", "#004000") if shadow else None,
-                   silhouette=silhouette, layers=layers)
+                   groups=[(layers, silhouette)], ground_slot=0)
 
 
 def parse(text):
@@ -176,7 +176,7 @@ def test_document_structure(scale):
     assert rect.get("fill") == "#140000"
     # Path data is written as given.
     ds = [p.get("d") for p in root.iter(f"{NS}path")]
-    for layer in picture().layers:
+    for layer in picture().groups[0][0]:
         assert layer.d in ds
     # A wireframe layer's own stroke width is in viewBox units.
     wire = [p for p in root.iter(f"{NS}path") if p.get("d") == "M5 5l10 0"][0]
