@@ -56,7 +56,11 @@ def unit_normals(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     areas : (n,) float
     """
     vectors = newell(corners)
-    areas = np.linalg.norm(vectors, axis=1)
+    # The norm taken on vectors scaled by their largest component, so that
+    # squares neither overflow (huge scenes) nor underflow (tiny ones).
+    biggest = np.abs(vectors).max(axis=1)
+    unit = np.where(biggest > 0, biggest, 1.0)
+    areas = biggest * np.sqrt(np.einsum("ij,ij->i", vectors / unit[:, None], vectors / unit[:, None]))
     safe = np.where(areas > 0, areas, 1.0)
     normals = np.where((areas > 0)[:, None], vectors / safe[:, None], 0.0)
     return normals, areas

@@ -102,9 +102,14 @@ def resolve_view(scene: Scene, facets: Facets) -> View:
                 scene.canvas.width, scene.canvas.height, scene.canvas.margin)
 
 
+#: Screen coordinates are clamped to this many px around the canvas before
+#: they become integers (far beyond any canvas; no int64 overflow).
+GUARD = 1e12
+
+
 def grid(screen: np.ndarray, scale: int) -> np.ndarray:
     """Screen px -> the integer viewBox grid (10 ** precision units per px)."""
-    return np.rint(screen * scale).astype(np.int64)
+    return np.rint(np.clip(screen, -GUARD, GUARD) * scale).astype(np.int64)
 
 
 def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
@@ -115,7 +120,10 @@ def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
     polygons = cast_shadow(facets.corners, normals, two_sided, scene.light.direction, ground.z)
     if len(polygons) == 0:
         return None
-    screen = grid(camera.project(polygons), _scale(scene))
+    flat = camera.project(polygons)
+    if flat.shape[1] == 4:
+        flat = untwist(flat)
+    screen = grid(flat, _scale(scene))
     if one_convex_shape(scene):
         # The shadow of a convex body is convex: the hull of its corners' shadows.
         loop = outline.hull(screen.reshape(-1, 2))
@@ -123,6 +131,38 @@ def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
     else:
         d = path_data(*outline.union(screen)[:2])
     return Layer(d, hex_color_of(ground.shadow_color))
+
+
+def untwist(quads: np.ndarray) -> np.ndarray:
+    """Quads whose opposite edges cross (bow-ties, e.g. a self-intersecting
+    torus's facets at its axis) become their two triangles.
+
+    A nonzero fill would count a bow-tie's two lobes with opposite signs;
+    as triangles, each is oriented on its own. ``(m, 4, 2)`` in and out.
+    """
+    a, b, c, d = (quads[:, i] for i in range(4))
+
+    def crossing(p, q, r, t):
+        """Where segment pq crosses segment rt strictly inside both, and whether."""
+        e, f, g = q - p, t - r, r - p
+        den = e[:, 0] * f[:, 1] - e[:, 1] * f[:, 0]
+        safe = np.where(den != 0, den, 1.0)
+        s = (g[:, 0] * f[:, 1] - g[:, 1] * f[:, 0]) / safe
+        u = (g[:, 0] * e[:, 1] - g[:, 1] * e[:, 0]) / safe
+        hit = (den != 0) & (s > 0) & (s < 1) & (u > 0) & (u < 1)
+        return p + s[:, None] * e, hit
+
+    point_ab, ab_cd = crossing(a, b, c, d)
+    point_bc, bc_da = crossing(b, c, d, a)
+    if not (ab_cd.any() or bc_da.any()):
+        return quads
+    pieces = [quads[~(ab_cd | bc_da)]]
+    for hit, point, lobes in ((ab_cd, point_ab, ((1, 2), (3, 0))), (bc_da, point_bc, ((2, 3), (0, 1)))):
+        if hit.any():
+            for i, j in lobes:
+                triangle = np.stack([point[hit], quads[hit, i], quads[hit, j], quads[hit, j]], axis=1)
+                pieces.append(triangle)
+    return np.concatenate(pieces)
 
 
 def one_convex_shape(scene: Scene) -> bool:
@@ -337,7 +377,7 @@ def wire_edges(screen, ramp) -> list[Layer]:
     pairs = np.concatenate([np.where(swap, end, start), np.where(swap, start, end)], axis=1)
     unique = np.unique(pairs, axis=0)
     d = path_data(unique.reshape(-1, 2), np.arange(0, 2 * len(unique) + 1, 2), closed=False)
-    return [Layer(d, None, hex_color(ramp[205]), width=1.0)]
+    return [Layer(d, None, hex_color(ramp[205]), width=1.0)] if d else []
 
 
 def _less(a, b):

@@ -131,7 +131,8 @@ class Ground:
 
     def __post_init__(self):
         _set(self, "z", number(self.z, "z"))
-        if isinstance(self.corners, (str, bytes)) or not hasattr(self.corners, "__len__") or len(self.corners) < 3:
+        if (isinstance(self.corners, (str, bytes, dict)) or not hasattr(self.corners, "__len__")
+                or len(self.corners) < 3):
             raise SceneError("corners", "must be a list of at least 3 [x, y] points")
         _set(self, "corners", tuple(vector(c, f"corners[{i}]", 2) for i, c in enumerate(self.corners)))
         colors.parse_color(self.color, "color")
@@ -262,6 +263,11 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
                 parts["animation"] = Animation(**table)
             except SceneError as error:
                 raise error.within("animation") from None
-        return Scene(shapes=tuple(shapes), **parts)
+        try:
+            return Scene(shapes=tuple(shapes), **parts)
+        except SceneError as error:
+            if error.key == "shapes":           # the scene-wide budget: the file's key is [[shape]]
+                raise SceneError("shape", error.message) from None
+            raise
     except SceneError as error:
         raise SceneError(error.key, error.message, file or error.file) from None

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import colors
 from .geometry import place
-from .validate import SceneError, check_budget, choice, number, unknown_keys, vector
+from .validate import MAX_MAGNITUDE, SceneError, check_budget, choice, number, unknown_keys, vector
 
 STYLES = ("shaded", "wireframe")
 
@@ -480,6 +480,8 @@ class Mesh(Shape):
             raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points")
         if not np.all(np.isfinite(vertices)):
             raise SceneError("vertices", "must be finite numbers")
+        if np.abs(vertices).max() > MAX_MAGNITUDE:
+            raise SceneError("vertices", f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}")
         faces = []
         for i, face in enumerate(self.faces):
             if isinstance(face, (str, bytes)) or not hasattr(face, "__len__") or len(face) < 3:

@@ -10,12 +10,17 @@ from __future__ import annotations
 import difflib
 import math
 import os
+import re
 
 #: The largest number of facets a scene may ask for before anything is
 #: allocated. About 2,000,000 facets keeps a render well within 2 GB (each
 #: facet costs a few hundred bytes through the pipeline). Raise it with the
 #: ``SVGFACETS_MAX_FACETS`` environment variable.
 DEFAULT_FACET_BUDGET = 2_000_000
+
+#: The largest magnitude of any number in a scene: positions, sizes, zoom.
+#: Scenes of any scale render alike up to it (1e-6 and 1e6 are tested).
+MAX_MAGNITUDE = 1e12
 
 
 class SceneError(ValueError):
@@ -80,6 +85,9 @@ def number(value, key: str, *, low=None, high=None, low_open=False, integer=Fals
         value = int(value)
     if not math.isfinite(value):
         raise SceneError(key, f"must be a finite number, got {value}")
+    if abs(value) > MAX_MAGNITUDE:
+        raise SceneError(key, f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g} "
+                              f"(beyond, the picture loses its precision), got {value:g}")
     if low is not None and (value < low or (low_open and value == low)):
         bound = f"> {low}" if low_open else f">= {low}"
         raise SceneError(key, f"must be {bound}, got {value}")
@@ -90,6 +98,8 @@ def number(value, key: str, *, low=None, high=None, low_open=False, integer=Fals
 
 def vector(value, key: str, length: int, **limits) -> tuple:
     """A list of exactly ``length`` numbers."""
+    if isinstance(value, dict):
+        raise SceneError(key, f"must be a list of {length} numbers, got a table")
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
         raise SceneError(key, f"must be a list of {length} numbers, got {_show(value)}")
     values = list(value)
@@ -105,9 +115,18 @@ def choice(value, key: str, allowed) -> str:
     return value
 
 
+#: Characters XML 1.0 cannot hold (C0 controls but tab and newlines,
+#: surrogates, U+FFFE and U+FFFF).
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
 def text(value, key: str) -> str:
+    """A string that XML can hold (it ends up in the SVG, escaped)."""
     if not isinstance(value, str):
         raise SceneError(key, f"must be a string, got {_show(value)}")
+    bad = _NOT_XML.search(value)
+    if bad:
+        raise SceneError(key, f"contains the character {bad.group(0)!r} at {bad.start()}, which SVG cannot hold")
     return value
 
 
@@ -118,7 +137,8 @@ def unknown_keys(table: dict, allowed, prefix: str) -> None:
             near = difflib.get_close_matches(name, list(allowed), n=1)
             hint = f"; did you mean {near[0]!r}?" if near else ""
             valid = ", ".join(sorted(allowed))
-            key = f"{prefix}.{name}" if prefix else name
+            shown = name if name.isidentifier() else repr(name)      # no raw control characters
+            key = f"{prefix}.{shown}" if prefix else shown
             raise SceneError(key, f"unknown key{hint} (valid: {valid})")
 
 

@@ -157,10 +157,6 @@ def test_unknown_key_without_a_near_name_lists_the_valid_ones(tmp_path, capsys):
         assert name in line
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "validate.py:121 unknown_keys puts the raw key name in the message: a quoted TOML key "
-    "holding a newline splits the error over two lines (and an escape sequence reaches the "
-    "terminal as is); show such names with repr()"))
 @pytest.mark.parametrize("text", ['[canvas]\n"wid\\nth" = 1\n', '["a\\nb"]\nx = 1\n',
                                   '[[shape]]\nkind = "sphere"\n"rad\\u001b[31mius" = 1\n'],
                          ids=["newline-in-key", "newline-in-table", "escape-in-key"])
@@ -212,11 +208,6 @@ def test_wrong_types(tmp_path, capsys, text, key, pieces):
     api_fails(text, key, pieces)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "validate.py:93 vector() accepts anything with a length, so a TOML table of the right size "
-    "passes and its keys are read as the numbers: 'shape[0].center[0]: must be a number, got "
-    "'x'' instead of 'shape[0].center: must be a list of 3 numbers, got a table' (refuse "
-    "Mappings in vector() and in Ground.corners)"))
 @pytest.mark.parametrize("text, key", [
     ("[[shape]]\nkind = 'sphere'\ncenter = {x = 1, y = 2, z = 3}\n", "shape[0].center"),
     ("[light]\ndirection = {x = 1, y = 0, z = 0}\n", "light.direction"),
@@ -390,9 +381,6 @@ def test_a_number_is_not_a_colour(tmp_path, capsys, template, key):
     api_fails(text, key)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "render.py:88 (facets_and_normals) (1e-9 * size) ** 2 raises OverflowError for radius 1e200 (a valid 'radius > 0'): "
-    "the CLI prints a traceback and exits 1; bound the sizes in validation or compare in numpy"))
 def test_huge_radius_is_one_line_or_a_clean_render(tmp_path, capsys):
     scene = tmp_path / "scene.toml"
     scene.write_text(SMALL_CANVAS + SMALL_SHAPE + "radius = 1e200\n")
@@ -434,10 +422,6 @@ def test_budget_of_the_whole_scene_from_a_file(tmp_path, capsys):
     assert time.perf_counter() - started < 1.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "scene.py:172 Scene.__post_init__ check_budget('shapes', ...): from a file the error names "
-    "'shapes', the Python argument, not the file's key 'shape' (the [[shape]] array); wrap it "
-    "in scene_from_dict as SceneError('shape', ...)"))
 def test_budget_of_the_whole_scene_names_the_files_key():
     text = "[[shape]]\nkind = 'sphere'\nmeridians = 1000\nparallels = 1000\n" * 2
     api_fails(text, "shape", ["facet budget"])
@@ -563,10 +547,6 @@ def test_default_figures_have_no_external_references():
                           ET.fromstring(text.encode()).find(f"{SVG_NS}desc").text)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "validate.py:108 text() accepts characters XML 1.0 cannot carry (C0 controls, U+FFFE, lone "
-    "surrogates); svgwrite writes them into <title>/<desc> and the SVG is not well-formed "
-    "(xml.etree: 'not well-formed (invalid token)'); refuse them with a SceneError naming the key"))
 @pytest.mark.parametrize("title", ["a\x01b", "a\x00b", "a\x1bb", "a\ufffeb", "a\ud800b"],
                          ids=["U+0001", "U+0000", "ESC", "U+FFFE", "surrogate"])
 def test_title_with_characters_xml_cannot_hold(title):
@@ -578,9 +558,6 @@ def test_title_with_characters_xml_cannot_hold(title):
     ET.fromstring(svgfacets.render(scene).encode("utf-8", "surrogatepass"))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "validate.py:108 text(): a TOML escape such as \\u0001 in canvas.title reaches the SVG raw: "
-    "the CLI exits 0 and writes a file that is not well-formed XML"))
 def test_title_with_a_control_character_from_a_file(tmp_path, capsys):
     scene = tmp_path / "scene.toml"
     scene.write_text('[canvas]\nwidth = 120\nheight = 120\ntitle = "bell\\u0007"\n' + SMALL_SHAPE)

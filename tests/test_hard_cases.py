@@ -241,18 +241,13 @@ def test_light_straight_down_is_parallel_to_the_equator_band():
     assert wrong == 0 and counts[3] > 100
 
 
-SPINDLE = pytest.mark.xfail(strict=True, reason=(
-    "shadow.py:48 + outline.py:35 (orient): for r > R the tube facets that cross the axis are "
-    "bow-ties (shapes.py Torus.corners: R + r cos(theta) changes sign inside the band); orient() "
-    "flips them by their net area, so one lobe winds -1 and cancels the other facets' cover in "
-    "the nonzero union: a hole of radius ~0.25 at the axis, ~0.9 % of the shadow missing"))
 
 
 @pytest.mark.parametrize("steps, minor", [
     ((24, 9), 0.4),       # odd tube steps: the inner equator band is parallel to the light
     ((24, 12), 1.0),      # r = R: the hole closes on the axis (triangles there)
-    pytest.param((24, 12), 1.5, marks=SPINDLE, id="r>R-even"),    # r > R: self-intersecting
-    pytest.param((24, 9), 1.5, marks=SPINDLE, id="r>R-odd"),
+    pytest.param((24, 12), 1.5, id="r>R-even"),    # r > R: self-intersecting (bow-ties at the axis)
+    pytest.param((24, 9), 1.5, id="r>R-odd"),
 ])
 def test_torus_lit_along_its_axis(steps, minor):
     scene = Scene([svgfacets.torus(steps=steps, minor_radius=minor)],
@@ -399,15 +394,11 @@ def test_scaled_scene_gives_the_same_picture(shape, k):
     assert (difference > 0).sum() <= 10 and difference.max() <= 2
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "geometry.py:59 (unit_normals) np.linalg.norm of the Newell vectors squares them: areas below ~1e-154 "
-    "underflow to 0 (every facet 'of zero area dropped', empty picture) and above ~1e154 overflow "
-    "(RuntimeWarning, normals 0, every facet culled); render.py:88 (1e-9 * size) ** 2 raises "
-    "OverflowError for shapes larger than ~1e163"))
-@pytest.mark.parametrize("k", [1e-100, 1e100])
-def test_scene_scaled_far_beyond_1e6_gives_the_same_picture(k):
+def test_scene_scaled_far_beyond_1e6_gives_the_same_picture_or_a_clear_error():
     base = svgfacets.rasterize(render_checked(scaled_scene(1.0, "sphere"))).astype(int)
-    got = svgfacets.rasterize(render_checked(scaled_scene(k, "sphere"))).astype(int)
+    with pytest.raises(SceneError, match="between -1e\\+12 and 1e\\+12"):
+        scaled_scene(1e100, "sphere")             # beyond the largest number a scene may hold
+    got = svgfacets.rasterize(render_checked(scaled_scene(1e-100, "sphere"))).astype(int)
     difference = np.abs(got - base).max(axis=-1)
     assert (difference > 0).sum() <= 10 and difference.max() <= 2
 
@@ -507,48 +498,25 @@ def test_tiny_sphere_on_the_seed_ground_is_too_small_to_see():
     assert facet_paths(text) == []
 
 
-HUGE = [svgfacets.sphere(meridians=24, parallels=12, center=[1e300, 0, 0]),
-        svgfacets.torus(steps=[24, 12], center=[1e300, 0, 0])]
+HUGE = [lambda: svgfacets.sphere(meridians=24, parallels=12, center=[1e300, 0, 0]),
+        lambda: svgfacets.torus(steps=[24, 12], center=[1e300, 0, 0])]
 
 
-@pytest.mark.parametrize("shape", HUGE, ids=["sphere", "torus"])
-def test_coordinates_at_1e300_never_write_nan_or_inf(shape):
-    # What the code does today: the picture is finite (but see the xfail below).
-    scene = Scene([shape], canvas=Canvas(width=160, height=160))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        text = svgfacets.render(scene)
-    assert "nan" not in text.lower() and "inf" not in text.lower()
-    ET.fromstring(text.encode())
+@pytest.mark.parametrize("make", HUGE, ids=["sphere", "torus"])
+def test_coordinates_at_1e300_are_refused_naming_the_key(make):
+    # Numbers beyond 1e12 would lose the picture's precision: a clear error.
+    with pytest.raises(SceneError) as error:
+        make()
+    assert error.value.key == "center[0]" and "1e+12" in error.value.message
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "projection.py:79 (view) the fit divides by a span of 1e-300 (x is lost at 1e300), zoom ~ 1e302, "
-    "zoom * middle overflows: RuntimeWarnings (overflow, 'invalid value encountered in cast' at "
-    "render.py:107, grid()) and the shape silently vanishes from the picture (0 paths); no SceneError"))
-@pytest.mark.parametrize("shape", HUGE, ids=["sphere", "torus"])
-def test_coordinates_at_1e300_are_refused_or_drawn(shape):
-    scene = Scene([shape], canvas=Canvas(width=160, height=160))
-    try:
-        stats = Stats()
-        render_checked(scene, stats)
-    except SceneError as error:
-        assert "center" in error.key
-        return
-    assert stats.paths > 0
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "render.py:107 grid() casts screen coordinates beyond int64 without a check: a zoom of 1e18 "
-    "px/unit (or an origin of 1e20 px) gives 'RuntimeWarning: invalid value encountered in "
-    "cast' and INT64_MIN coordinates, so the sphere that should fill the canvas vanishes; "
-    "Camera accepts any finite zoom/origin (scene.py Camera.__post_init__)"))
-@pytest.mark.parametrize("camera, filled", [(Camera(zoom=1e18), True), (Camera(zoom=30, origin=(1e20, 50)), False)],
-                         ids=["zoom=1e18", "origin=1e20"])
+@pytest.mark.parametrize("camera, filled", [(dict(zoom=1e18), True), (dict(zoom=30, origin=(1e20, 50)), False),
+                                            (dict(zoom=1e11), True), (dict(zoom=30, origin=(1e11, 50)), False)],
+                         ids=["zoom=1e18", "origin=1e20", "zoom=1e11", "origin=1e11"])
 def test_extreme_zoom_and_origin_are_refused_or_drawn(camera, filled):
-    scene = Scene([svgfacets.sphere(meridians=12, parallels=6)], camera=camera,
-                  canvas=Canvas(width=100, height=100, background=WHITE))
     try:
+        scene = Scene([svgfacets.sphere(meridians=12, parallels=6)], camera=Camera(**camera),
+                      canvas=Canvas(width=100, height=100, background=WHITE))
         text = render_checked(scene)
     except SceneError as error:
         assert error.key in ("zoom", "origin") or error.key.startswith("origin[")
@@ -558,14 +526,10 @@ def test_extreme_zoom_and_origin_are_refused_or_drawn(camera, filled):
     assert painted_pixels(text) == (100 * 100 if filled else 0)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "geometry.py:47 the Newell cross products overflow (RuntimeWarning) and then render.py:88 "
-    "keep = areas > (1e-9 * size) ** 2, a Python float power, raises OverflowError for a shape "
-    "whose extent exceeds ~1e163: a traceback (exit 1 from the CLI); radius has no upper bound"))
 def test_huge_radius_is_refused_or_drawn():
-    scene = Scene([svgfacets.sphere(meridians=24, parallels=12, radius=1e200)],
-                  canvas=Canvas(width=160, height=160, background=WHITE))
     try:
+        scene = Scene([svgfacets.sphere(meridians=24, parallels=12, radius=1e200)],
+                      canvas=Canvas(width=160, height=160, background=WHITE))
         text = render_checked(scene)
     except SceneError as error:
         assert error.key == "radius"
@@ -573,10 +537,6 @@ def test_huge_radius_is_refused_or_drawn():
     assert painted_pixels(text) > 5000
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "render.py:330-340 wire_edges returns its Layer even when every edge collapsed on the grid "
-    "(d == ''), and svgwrite then writes <path fill='none' stroke=...> with no d attribute, "
-    "which SVG 1.1 requires (the shaded paths are filtered by 'if d' at render.py:325)"))
 def test_a_collapsed_wireframe_writes_no_path_without_data():
     scene = Scene([svgfacets.sphere(meridians=12, parallels=6, radius=1e-12, style="wireframe")],
                   ground=Ground(), canvas=Canvas(width=120, height=120))

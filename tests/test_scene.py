@@ -412,8 +412,12 @@ def test_empty_scene_renders_background_only():
 # Regressions: bugs found while writing these tests, now fixed
 
 def test_light_direction_with_large_components():
-    light = Light(direction=(1e200, 1e200, 1e200))
+    light = Light(direction=(1e11, 1e11, 1e11))
     assert light.direction == pytest.approx((1 / math.sqrt(3),) * 3)
+    light = Light(direction=(1e-300, 1e-300, 1e-300))      # tiny but not zero: no underflow
+    assert light.direction == pytest.approx((1 / math.sqrt(3),) * 3)
+    with pytest.raises(SceneError, match=r"direction\[0\]: must lie between"):
+        Light(direction=(1e200, 1e200, 1e200))
 
 
 def test_facet_budget_applies_to_the_whole_scene(monkeypatch):
