@@ -12,7 +12,8 @@ from .facets import Facets, tessellate
 from .geometry import clip_above, unit_normals
 from .lighting import shade
 from .ordering import cull, overlapping, painter
-from .visibility import exact_order
+from .validate import SceneError
+from .visibility import TooManyPairs, exact_order
 from .projection import View, view
 from .scene import Scene
 from .shadow import cast_shadow
@@ -281,8 +282,14 @@ def arrange(scene, facets, normals, camera, scale):
         name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
         return free, facets.corners[kept], kept, f"{name}; {int((~free).sum())} of {n} facets overlap others"
     size = max([s.extent() for s in scene.shapes], default=1.0)
-    ordered = exact_order(facets.corners, camera.project(facets.corners), normals, camera.eye,
-                          camera.depth, size)
+    try:
+        ordered = exact_order(facets.corners, camera.project(facets.corners), normals, camera.eye,
+                              camera.depth, size)
+    except TooManyPairs as error:
+        if scene.order == "exact":
+            raise SceneError("order", f"'exact' would examine {error}; use order = 'painter' or 'auto'") from None
+        order = painter(camera.depth(facets.corners).mean(axis=1))
+        return np.zeros(n, bool), facets.corners[order], order, f"painter (exact skipped: {error})"
     drawn = int(ordered.free.sum()) + len(ordered.parents)
     return (ordered.free, ordered.polygons, ordered.parents,
             f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "

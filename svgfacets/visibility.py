@@ -35,6 +35,10 @@ from .ordering import overlap_pairs
 RELATIVE_TOLERANCE = 1e-9
 
 
+class TooManyPairs(RuntimeError):
+    """The exact order would examine too many pairs (see ordering.PAIR_BUDGET)."""
+
+
 @dataclass
 class Ordered:
     """The outcome of :func:`exact_order`.
@@ -84,7 +88,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     tolerance = RELATIVE_TOLERANCE * scale
     pairs = overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
     if pairs is None:
-        raise MemoryError("too many overlapping candidates for the exact order; use order = 'painter'")
+        raise TooManyPairs("more than 4,000,000 candidate pairs of overlapping facets")
     a, b = pairs
     # A facet seen edge-on projects to a segment: it hides nothing and has no
     # depth plane on screen, so it takes no part in the order.
