@@ -35,7 +35,7 @@ import svgfacets  # noqa: E402
 from svgfacets import svg  # noqa: E402
 from svgfacets.colors import hex_color  # noqa: E402
 from svgfacets.render import (  # noqa: E402
-    Stats, compose, cull, facets_and_normals, resolve_view, shade, shadow_layer,
+    Stats, compose, cull, facets_and_normals, ground_sides, resolve_view, shade, shadow_layer,
 )
 
 XML_HEADER = '<?xml version="1.0" encoding="utf-8"?>\n'
@@ -93,9 +93,9 @@ def staged_render(scene, clock: dict[str, float] | None = None) -> tuple[str, St
     marks.append(t())
     visible = cull(normals, camera.eye, ~two_sided)
     stats.culled = int((~visible).sum())
-    front, front_indices = facets.take(visible), indices[visible]
+    sides, ground_slot = ground_sides(scene, facets.take(visible), normals[visible], indices[visible], camera)
     marks.append(t())
-    picture = compose(scene, front, front_indices, camera, shadow, stats)
+    picture = compose(scene, sides, ground_slot, camera, shadow, stats)
     marks.append(t())
     text = XML_HEADER + svg.to_svg(picture)
     marks.append(t())

@@ -12,12 +12,12 @@ from .facets import Facets, tessellate
 from .geometry import clip_above, unit_normals
 from .lighting import shade
 from .ordering import cull, overlapping, painter
-from .validate import SceneError
-from .visibility import TooManyPairs, exact_order
 from .projection import View, view
 from .scene import Scene
 from .shadow import cast_shadow
 from .svg import Layer, Picture, grouped_path_data, path_data, polygons_data
+from .validate import SceneError
+from .visibility import TooManyPairs, exact_order
 from .writer import write_output
 
 
@@ -242,6 +242,13 @@ def facet_group(scene, facets, normals, indices, camera, ramps, stats):
         layers = wire_edges(screen, ramps[0])
     elif len(facets):
         free, sequence, parents, stats.order = arrange(scene, facets, normals, camera, scale)
+        # Wireframe facets that overlap nothing are drawn one by one (a band
+        # would lose their inner edges), before the ordered ones.
+        lone = np.flatnonzero(free & wire)
+        if len(lone):
+            width = max(facets.corners.shape[1], sequence.shape[1])
+            sequence = np.concatenate([_pad_corners(facets.corners[lone], width), _pad_corners(sequence, width)])
+            parents = np.concatenate([lone, parents])
         free &= ~wire
         layers = bands(screen[free], facets.shape[free], indices[free], ramps)
         if len(parents):

@@ -183,3 +183,14 @@ def test_same_scene_same_bytes():
     scene = svgfacets.Scene([svgfacets.torus(steps=[24, 12])], ground=svgfacets.Ground(z=-0.5),
                             canvas=svgfacets.Canvas(width=200, height=200))
     assert svgfacets.render(scene) == svgfacets.render(scene)
+
+
+def test_wireframe_torus_outlines_every_visible_facet():
+    """Facets that overlap nothing are still outlined one by one (regression)."""
+    from svgfacets.render import Stats
+    scene = svgfacets.Scene([svgfacets.torus(steps=[24, 12], style="wireframe")],
+                            canvas=svgfacets.Canvas(width=200, height=200))
+    stats = Stats()
+    text = svgfacets.render(scene, stats=stats)
+    group = re.search(r'<g id="facets">(.*?)</g>', text).group(1)
+    assert group.count("<path") == stats.drawn > 100
