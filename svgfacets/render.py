@@ -181,7 +181,9 @@ def ground_sides(scene, facets, normals, indices, camera):
     position of the ground among them.
     """
     whole = [(facets, normals, indices)]
-    if scene.ground is None or len(facets) == 0:
+    if scene.ground is None or len(facets) == 0 or scene.order == "painter":
+        # The painter's algorithm as the seed draws it: the ground first
+        # (socle()), then the sorted facets, whatever lies below the ground.
         return whole, 0
     z = scene.ground.z
     heights = facets.corners[..., 2]

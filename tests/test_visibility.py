@@ -50,17 +50,33 @@ def test_interlocked_tori_from_fine_to_coarse(steps, painter_fails):
     assert (painter > 0) == painter_fails
 
 
-def test_sunk_sphere_matches_the_analytic_figure():
-    """The ground's plane orders what lies below it; the shadow is the upper half's."""
-    scene = hard("17-sunk-sphere", width=240, height=240).replace(
+@pytest.mark.parametrize("order, right", [("auto", True), ("exact", True), ("painter", False)])
+def test_sunk_sphere_against_the_analytic_figure(order, right):
+    """The ground's plane orders what lies below it; the shadow is the upper half's.
+
+    The painter's algorithm as the seed draws it (ground first, then the
+    sorted facets) paints the buried half over the ground.
+    """
+    scene = hard("17-sunk-sphere", order, width=240, height=240).replace(
         canvas=svgfacets.Canvas(width=240, height=240, background="#ffffff"))
     view = view_of(scene)
     expected, distance = sphere_figure_classes(scene, view)
     got = classify_raster(svgfacets.rasterize(svgfacets.render(scene)), scene)
     far = distance > 1
-    assert int(((got != expected) & far).sum()) == 0
+    wrong = int(((got != expected) & far).sum())
+    assert (wrong == 0) if right else (wrong > 100)
     counts = np.bincount(expected[far].ravel(), minlength=4)
     assert np.all(counts > 100)
+
+
+def test_coarse_torus_with_a_sphere_through_its_hole():
+    """At the gallery's tessellation both orders are right; with a coarse torus
+    the painter's sort draws wrong facets on top, the exact order none."""
+    shapes = [svgfacets.torus(minor_radius=0.25, steps=[6, 4]),
+              svgfacets.sphere(radius=0.7, meridians=32, parallels=16, ramp="blue")]
+    canvas = svgfacets.Canvas(width=300, height=240)
+    assert wrong_pixels_against_zbuffer(svgfacets.Scene(shapes, order="painter", canvas=canvas))[0] > 0
+    assert wrong_pixels_against_zbuffer(svgfacets.Scene(shapes, order="exact", canvas=canvas))[0] == 0
 
 
 def test_auto_keeps_the_cheap_path_for_one_convex_shape():
