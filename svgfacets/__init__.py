@@ -7,6 +7,7 @@
 
 __version__ = "0.1.0"
 
+from .metrics import compare
 from .raster import rasterize
 from .render import render
 from .scene import Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
@@ -16,7 +17,7 @@ from .shapes import (Box, Lampshade, Mesh, Pyramids, Revolution, Revolve, Sphere
 from .validate import SceneError
 
 __all__ = [
-    "Box", "Camera", "Canvas", "Ground", "Lampshade", "Mesh", "box", "mesh", "Light", "Pyramids", "Revolution", "Revolve",
+    "Box", "Camera", "compare", "Canvas", "Ground", "Lampshade", "Mesh", "box", "mesh", "Light", "Pyramids", "Revolution", "Revolve",
     "Scene", "SceneError", "Sphere", "Surface", "Torus", "lampshade", "load_scene", "pyramids",
     "rasterize", "render", "revolution", "revolve", "revolved", "seed_scene", "sphere", "surface",
     "torus",

@@ -55,6 +55,21 @@ def parser() -> argparse.ArgumentParser:
                                   description="Render every gallery scene to SVG and a PNG preview.")
     gallery.add_argument("-o", "--output", default="gallery", help="output directory (default: gallery)")
     gallery.add_argument("--debug", action="store_true", help="show tracebacks")
+    comp = commands.add_parser("compare", help="compare two renders: silhouettes, shading, a diff image",
+                               description="Compare picture B with picture A (SVG or 8-bit RGB/RGBA PNG "
+                                           "files) and print the metrics. SVGs are rasterised at their "
+                                           "own size, B at A's when the sizes differ. Exit status 1 when "
+                                           "--tolerance is given and the worst metric exceeds it.")
+    comp.add_argument("a", metavar="A", help="the reference picture (.svg or .png)")
+    comp.add_argument("b", metavar="B", help="the picture compared with it (.svg or .png)")
+    comp.add_argument("--diff", metavar="DIFF.png", help="write a diff image: A in grey, differing pixels in red")
+    comp.add_argument("--tolerance", type=float, metavar="T",
+                      help="fail (exit 1) when worst > T: the larger of the outlines' Hausdorff "
+                           "distance in px and the 95th percentile of the shading difference in "
+                           "percent of full scale")
+    comp.add_argument("--background", metavar="COLOR",
+                      help="the background colour (default: the most common border colour of each picture)")
+    comp.add_argument("--debug", action="store_true", help="show tracebacks")
     return top
 
 
@@ -68,6 +83,8 @@ def main(argv=None) -> int:
             return render_command(args)
         if args.command == "animate":
             return animate_command(args)
+        if args.command == "compare":
+            return compare_command(args)
         return gallery_command(args)
     except (SceneError, OutputError) as error:
         if args.debug:
@@ -144,3 +161,35 @@ def gallery_command(args) -> int:
             write_output(text, folder / f"{path.stem}.png")
         print(f" {len(text.encode()):,} bytes, {time.perf_counter() - started:.2f} s", file=sys.stderr)
     return 0
+
+
+def compare_command(args) -> int:
+    from . import metrics
+
+    if args.tolerance is not None and not (math.isfinite(args.tolerance) and args.tolerance >= 0):
+        raise OutputError(f"--tolerance: must be a number >= 0, got {args.tolerance}")
+    if args.diff is not None:
+        if Path(args.diff).suffix.lower() != ".png":
+            raise OutputError(f"{args.diff}: the diff image is written as .png")
+        check_output(args.diff)
+    background = None
+    if args.background is not None:
+        try:
+            background = metrics.background_rgba(args.background)
+        except ValueError as error:
+            raise OutputError(f"--background: {str(error).removeprefix('background: ')}") from None
+    try:
+        a, b = metrics.pair(Path(args.a), Path(args.b))
+        result = metrics.compare(a, b, background=background, tolerance=args.tolerance)
+        image = metrics.diff_image(a, b) if args.diff is not None else None
+    except OSError as error:
+        raise OutputError(f"{error.filename or args.a}: cannot be read ({error.strerror or error})") from None
+    except ValueError as error:
+        raise OutputError(str(error)) from None
+    if image is not None:
+        try:
+            metrics.write_png(args.diff, image)
+        except OSError as error:
+            raise OutputError(f"{args.diff}: cannot be written ({error.strerror or error})") from None
+    print(result.table())
+    return 1 if args.tolerance is not None and not result.ok() else 0

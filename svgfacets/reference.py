@@ -10,8 +10,10 @@ first. It is the "ideal image" the facet render approximates, for tests and
 accuracy measurements. numpy only.
 
 The camera is the render's own: :func:`svgfacets.render.resolve_view` fitted
-to the tessellated facets (and the ground), so both pictures share zoom and
-origin. Pixel ``(i, j)`` (column, row) of a reference at ``scale`` looks along
+to the tessellated facets (and the ground), after
+:func:`svgfacets.render.resolve_tolerances` as the render does, so both
+pictures share zoom and origin. The shapes themselves are traced exactly,
+whatever their step counts. Pixel ``(i, j)`` (column, row) of a reference at ``scale`` looks along
 ``-eye`` through the screen point ``((i + 0.5) / scale, (j + 0.5) / scale)``
 (px of the canvas); its ray is ``p(t) = o - t * eye`` with ``o`` on the
 screen plane through the world origin, so ``t`` is the renderer's depth
@@ -36,11 +38,15 @@ Intersections (``size`` = the largest ``shape.extent()`` of the scene,
   the surface;
 * surface ``z = f(x, y)`` over its rectangle and revolution ``z = f(r)`` over
   its disc: the ray is clipped to the domain's prism between bounds of
-  ``f`` (sampled on a grid, widened by the sampled slope), then marched with
-  steps ``max(|g| / K, h)``, ``g = z - f(x, y)``, ``K`` a bound of ``|dg/dt|``
-  from 1.5 times the largest sampled slope of ``f``, ``h`` = 0.25 px (and at
-  most 1/100 of the domain); the first sign change of ``g`` is refined by
-  bisection to ``TOLERANCE * size``. The normal is ``(-f_x, -f_y, 1)`` by
+  ``f`` (sampled on a 401 x 401 grid, or 8001 radii, widened by the sampled
+  slope), then marched with steps ``max(|g| / K, h)``, ``g = z - f(x, y)``,
+  ``K = |d_z| + L |d_xy|`` with ``L`` 1.5 times the largest sampled gradient
+  length of ``f`` (a step ``|g| / K`` cannot cross the surface while ``L``
+  bounds the slope), ``h`` = 0.25 px (and at most 1/100 of the domain); the
+  first sign change of ``g`` is refined by bisection to
+  ``TOLERANCE * size``. Only a chord shorter than ``h`` through a fold can
+  be skipped; the bounds and ``L`` are estimates from samples, so detail
+  finer than the sampling grid is not guaranteed. The normal is ``(-f_x, -f_y, 1)`` by
   central differences (step ``1e-6 * size``, one-sided at the domain's
   edge), turned towards the eye like the renderer turns open surfaces.
 
@@ -156,8 +162,12 @@ def reference(scene, scale: float = 1, samples: int = 1, chunk: int = CHUNK) -> 
         raise ValueError(f"samples must be >= 1, got {samples}")
     if not (scale > 0 and math.isfinite(scale)):
         raise ValueError(f"scale must be a positive number, got {scale}")
-    facets, _ = facets_and_normals(scene, Stats())
-    view = resolve_view(scene, facets)
+    # The render's own camera: the facets it would draw (shapes with a
+    # ``tolerance`` first get their step counts, as render() does), fitted.
+    from . import render as _render
+    tessellated = _render.resolve_tolerances(scene) if hasattr(_render, "resolve_tolerances") else scene
+    facets, _ = facets_and_normals(tessellated, Stats())
+    view = resolve_view(tessellated, facets)
     width = int(round(scene.canvas.width * scale))
     height = int(round(scene.canvas.height * scale))
     size = max([s.extent() for s in scene.shapes], default=1.0)
@@ -483,7 +493,9 @@ class _Surface(_HeightField):
         if not np.all(np.isfinite(z)):
             raise ValueError("reference: the surface's z is not finite over its rectangle")
         dx, dy = (self.x[1] - self.x[0]) / (n - 1), (self.y[1] - self.y[0]) / (n - 1)
-        slope = max(np.abs(np.diff(z, axis=0)).max() / dx, np.abs(np.diff(z, axis=1)).max() / dy)
+        gx = np.diff(z, axis=0)[:, :-1] / dx
+        gy = np.diff(z, axis=1)[:-1, :] / dy
+        slope = np.hypot(gx, gy).max()              # the gradient's length, not per axis
         self.setup(float(z.min()), float(z.max()), float(slope), math.hypot(dx, dy))
 
     def height(self, x, y):

@@ -63,11 +63,9 @@ def resolve_tolerances(scene: Scene) -> Scene:
     """
     if not any(s.tolerance is not None or s.shading_tolerance is not None for s in scene.shapes):
         return scene
-    zoom = scene.camera.zoom
-    if zoom is None:
-        facets, _ = facets_and_normals(scene, Stats())
-        zoom = resolve_view(scene, facets).zoom
-    return scene.replace(shapes=tuple(s.for_zoom(zoom, scene.light) for s in scene.shapes))
+    facets, _ = facets_and_normals(scene, Stats())
+    camera = resolve_view(scene, facets)
+    return scene.replace(shapes=tuple(s.for_zoom(camera.zoom, scene.light, camera) for s in scene.shapes))
 
 
 def lit_facets(scene: Scene, stats: Stats):

@@ -34,9 +34,10 @@ class Shape:
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
 
-    def for_zoom(self, zoom: float, light) -> "Shape":
+    def for_zoom(self, zoom: float, light, view=None) -> "Shape":
         """The shape with step counts chosen for ``tolerance`` at ``zoom`` px per unit.
 
+        ``view`` (the camera) lets a shape measure its outline where it can.
         Shapes without a tolerance rule return themselves.
         """
         return self
@@ -105,19 +106,50 @@ class Sphere(Shape):
     def facet_count(self) -> int:
         return self.meridians * (self.parallels + 2)
 
-    def for_zoom(self, zoom, light):
+    def for_zoom(self, zoom, light, view=None):
         if self.tolerance is None and self.shading_tolerance is None:
             return self
-        # The polyhedron is inscribed: a facet's centre lies inside the sphere
-        # by about the sum of the sagittas of its two edge directions, so each
-        # direction gets half the tolerance.
-        around = steps_for(self.radius * zoom, self.tolerance / 2) if self.tolerance else 3
-        along = max(1, -(-steps_for(self.radius * zoom, self.tolerance / 2) // 2) - 1) if self.tolerance else 1
+        around, along = 3, 1
+        if self.tolerance:
+            around, along = self._fewest(zoom, self.tolerance, view)
         if self.shading_tolerance is not None:
             angle = self.shading_tolerance / max(light.diffuse, 1e-9)     # |d index / d angle| <= diffuse
             around = max(around, int(np.ceil(2 * np.pi / angle)))
             along = max(along, int(np.ceil(np.pi / angle)) - 1)
         return replace(self, meridians=around, parallels=along, tolerance=None, shading_tolerance=None)
+
+    def _fewest(self, zoom, tolerance, view):
+        """Few facets whose outline stays within ``tolerance`` px.
+
+        Each edge direction's sagitta gets 0.6 of the tolerance (along the
+        outline the two add up only in part); with a view, the outline is
+        then measured and both counts grow by 4 % until it fits. Without a
+        view, half the tolerance each (they add up at most).
+        """
+        share = 0.6 if view is not None else 0.5
+        around = steps_for(self.radius * zoom, share * tolerance)
+        along = max(1, -(-around // 2) - 1)
+        while view is not None and self.outline_error(around, along, view) > tolerance:
+            around, along = int(np.ceil(around * 1.04)), int(np.ceil(along * 1.04))
+        return around, along
+
+    def outline_error(self, meridians: int, parallels: int, view) -> float:
+        """How far (px) the outline of this sphere's facets falls inside the true circle.
+
+        The facets of a convex shape project onto the hull of their corners:
+        the error is the radius minus the hull's nearest approach to the centre.
+        """
+        from .outline import hull
+        corners = replace(self, meridians=meridians, parallels=parallels, tolerance=None,
+                          shading_tolerance=None).corners().reshape(-1, 3)
+        flat = np.stack([corners @ view.right, -(corners @ view.up)], axis=1) * view.zoom
+        centre = np.array([np.dot(self.center, view.right), -np.dot(self.center, view.up)]) * view.zoom
+        unit = 1e-6 * max(1.0, float(np.abs(flat).max()))
+        loop = hull(np.rint((flat - centre) / unit).astype(np.int64)) * unit
+        start, edge = loop, np.roll(loop, -1, axis=0) - loop
+        t = np.clip(-(start * edge).sum(axis=1) / np.maximum((edge * edge).sum(axis=1), 1e-300), 0, 1)
+        nearest = np.linalg.norm(start + t[:, None] * edge, axis=1).min()
+        return float(self.radius * view.zoom - nearest)
 
     @property
     def cap_degrees(self) -> float:
@@ -170,7 +202,7 @@ class Torus(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
 
-    def for_zoom(self, zoom, light):
+    def for_zoom(self, zoom, light, view=None):
         if self.tolerance is None and self.shading_tolerance is None:
             return self
         around, tube = 3, 3
@@ -341,7 +373,7 @@ class Lampshade(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * (self.steps[1] + (1 if self.lid else 0))
 
-    def for_zoom(self, zoom, light):
+    def for_zoom(self, zoom, light, view=None):
         if self.tolerance is None:
             return self
         around = steps_for(max(self.bottom_radius, self.top_radius) * zoom, self.tolerance)
@@ -595,7 +627,7 @@ class Surface(Shape):
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
 
-    def for_zoom(self, zoom, light):
+    def for_zoom(self, zoom, light, view=None):
         if self.tolerance is None:
             return self
         # A chord of length h on a curve of curvature k (<= |f''|) misses it
@@ -645,7 +677,7 @@ class Revolution(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
 
-    def for_zoom(self, zoom, light):
+    def for_zoom(self, zoom, light, view=None):
         if self.tolerance is None:
             return self
         function = _function(self.z, ("r",), self.params, "z")
