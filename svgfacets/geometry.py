@@ -95,49 +95,65 @@ def place(corners: np.ndarray, center, rotate) -> np.ndarray:
     return moved
 
 
-def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
-    """Clip polygons to the half-space ``p_z >= z`` (Sutherland-Hodgman, one plane).
+def clip_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Keep the part of each polygon where an affine function is >= 0.
 
     Parameters
     ----------
-    polygons : (n, k, 3) float
-    z : float
+    polygons : (n, k, d) float
+        Polygons in any dimension; repeated corners allowed.
+    values : (n, k) float
+        The function at each corner (affine along edges: a signed distance
+        to a plane or a line).
 
     Returns
     -------
-    clipped : (n, 2k, 3) float
-        Each polygon's kept part; unused slots repeat the last kept corner, so
-        the result is again a valid (degenerate-edged) polygon.
-    kept : (n,) bool
-        False where nothing of the polygon lies above the plane.
+    clipped : (n, K, d) float
+        Sutherland-Hodgman for one half-space; K is ``width`` if given (at
+        most 2k), else the largest corner count kept (k + 1 at most for a
+        convex polygon); short ones repeat their last corner. A polygon with
+        nothing kept keeps its first corner.
+    count : (n,) int
+        Corners kept.
 
-    A crossing point is interpolated from the lower corner towards the upper
-    one, so the two facets sharing an edge get bit-identical cut points.
+    A crossing point is interpolated from the corner of lower value towards
+    the higher one, so two facets sharing an edge get bit-identical cuts.
     """
     n, k, _ = polygons.shape
-    start = polygons
-    end = np.roll(polygons, -1, axis=1)
-    start_in = start[..., 2] >= z
-    end_in = end[..., 2] >= z
-    low = np.where((start[..., 2] <= end[..., 2])[..., None], start, end)
-    high = np.where((start[..., 2] <= end[..., 2])[..., None], end, start)
-    span = high[..., 2] - low[..., 2]
-    t = np.divide(z - low[..., 2], span, out=np.zeros_like(span), where=span > 0)
+    start, end = polygons, np.roll(polygons, -1, axis=1)
+    s_value, e_value = values, np.roll(values, -1, axis=1)
+    s_in, e_in = s_value >= 0, e_value >= 0
+    lower = s_value <= e_value
+    low = np.where(lower[..., None], start, end)
+    high = np.where(lower[..., None], end, start)
+    low_value = np.where(lower, s_value, e_value)
+    span = np.abs(e_value - s_value)
+    t = np.divide(-low_value, span, out=np.zeros_like(span), where=span > 0)
     cut = low + t[..., None] * (high - low)
-    cut[..., 2] = z
-    # Per edge (start -> end) emit up to two points: the start if inside, then
-    # the crossing if the edge crosses the plane.
-    first = np.where(start_in[..., None], start, cut)
-    first_ok = start_in | (start_in != end_in)
-    second_ok = start_in & ~end_in
-    points = np.stack([first, cut], axis=2).reshape(n, 2 * k, 3)
+    # Per edge (start -> end) up to two points: the start if inside, then the
+    # crossing if the edge crosses (an outside start contributes just that).
+    first = np.where(s_in[..., None], start, cut)
+    first_ok = s_in | (s_in != e_in)
+    second_ok = s_in & ~e_in
+    points = np.stack([first, cut], axis=2).reshape(n, 2 * k, -1)
     valid = np.stack([first_ok, second_ok], axis=2).reshape(n, 2 * k)
-    # When the start is outside but the edge crosses, "first" is the crossing;
-    # the pair (outside start, crossing) then yields one point, as it should.
     order = np.argsort(~valid, axis=1, kind="stable")
     points = np.take_along_axis(points, order[..., None], axis=1)
     count = valid.sum(axis=1)
+    points = np.where((count == 0)[:, None, None], polygons[:, :1], points)
     last = np.take_along_axis(points, np.maximum(count - 1, 0)[:, None, None], axis=1)
-    slots = np.arange(2 * k)[None, :] >= count[:, None]
+    slots = np.arange(2 * k)[None, :] >= np.maximum(count, 1)[:, None]
     points = np.where(slots[..., None], last, points)
-    return points, count >= 3
+    return points[:, :width or max(1, int(count.max()))], count
+
+
+def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
+    """Clip polygons to the half-space ``p_z >= z``.
+
+    Returns ``(clipped (n, 2k, 3), kept (n,) bool)``: kept is False where
+    less than a polygon lies above the plane.
+    """
+    clipped, count = clip_halfspace(polygons, polygons[..., 2] - z, width=2 * polygons.shape[1])
+    clipped[..., 2] = np.maximum(clipped[..., 2], z)        # no rounding below the plane
+    return clipped, count >= 3

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .geometry import clip_halfspace
 from .ordering import overlap_pairs
 
 #: Relative tolerance (times the scene's size) of every side-of-plane test.
@@ -194,31 +195,9 @@ def _clip_convex(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
 
 
 def _clip_halfplane(polygons, normal, offset):
-    """Keep ``normal . p + offset >= 0`` of (m, K, 2) polygons -> (m, K + 1, 2)."""
-    m, k, _ = polygons.shape
-    start, end = polygons, np.roll(polygons, -1, axis=1)
-    s_value = (normal[:, None, :] * start).sum(-1) + offset[:, None]
-    e_value = (normal[:, None, :] * end).sum(-1) + offset[:, None]
-    s_in, e_in = s_value >= 0, e_value >= 0
-    span = s_value - e_value
-    t = np.divide(s_value, span, out=np.zeros_like(span), where=span != 0)
-    cut = start + t[..., None] * (end - start)
-    first = np.where(s_in[..., None], start, cut)
-    first_ok = s_in | (s_in != e_in)
-    second_ok = s_in & ~e_in
-    points = np.stack([first, cut], axis=2).reshape(m, 2 * k, 2)
-    valid = np.stack([first_ok, second_ok], axis=2).reshape(m, 2 * k)
-    order = np.argsort(~valid, axis=1, kind="stable")
-    points = np.take_along_axis(points, order[..., None], axis=1)
-    count = valid.sum(axis=1)
-    # Nothing kept: fall back to the subject's first corner.
-    points = np.where((count == 0)[:, None, None], polygons[:, :1], points)
-    count = np.maximum(count, 1)
-    keep = int(count.max())        # at most k + 1 for a convex polygon
-    last = np.take_along_axis(points, (count - 1)[:, None, None], axis=1)
-    slots = np.arange(2 * k)[None, :] >= count[:, None]
-    points = np.where(slots[..., None], last, points)
-    return points[:, :keep]
+    """Keep ``normal . p + offset >= 0`` of (m, K, 2) polygons."""
+    values = (normal[:, None, :] * polygons).sum(-1) + offset[:, None]
+    return clip_halfspace(polygons, values)[0]
 
 
 # --------------------------------------------------------------------------
