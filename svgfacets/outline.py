@@ -247,3 +247,30 @@ def _dedupe(loop: np.ndarray) -> np.ndarray:
         return loop
     keep = np.any(loop != np.roll(loop, 1, axis=0), axis=1)
     return loop[keep] if keep.any() else loop[:1]
+
+
+def inset(loop: np.ndarray, distance: float) -> np.ndarray:
+    """A convex loop moved inwards by ``distance`` (its edges shifted, then
+    re-intersected); ``(h, 2)`` float. Empty when the loop is too thin."""
+    loop = np.asarray(loop, dtype=float)
+    if len(loop) < 3:
+        return loop[:0]
+    x, y = loop[:, 0], loop[:, 1]
+    turn = np.sign(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    edge = np.roll(loop, -1, axis=0) - loop
+    length = np.linalg.norm(edge, axis=1)
+    keep = length > 0
+    loop, edge, length = loop[keep], edge[keep], length[keep]
+    inward = turn * np.stack([-edge[:, 1], edge[:, 0]], axis=1) / length[:, None]
+    offset = np.einsum("ij,ij->i", inward, loop) + distance      # line: inward . p = offset
+    a, b = inward, np.roll(inward, 1, axis=0)                     # edge i and edge i - 1
+    c, e = offset, np.roll(offset, 1)
+    det = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    safe = np.where(np.abs(det) > 1e-12, det, 1.0)
+    points = np.stack([(c * b[:, 1] - e * a[:, 1]) / safe, (a[:, 0] * e - b[:, 0] * c) / safe], axis=1)
+    points = np.where((np.abs(det) > 1e-12)[:, None], points, loop + distance * a)
+    # Too thin: the moved edges cross over; nothing is left.
+    x, y = points[:, 0], points[:, 1]
+    if np.sign(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)) != turn:
+        return points[:0]
+    return points

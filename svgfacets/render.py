@@ -257,8 +257,10 @@ def facet_group(scene, facets, normals, indices, camera, ramps, stats):
         shaded = ~wire
         if one_convex_shape(scene):
             # The bands of one convex shape cover its projection: their hull.
-            loop = outline.hull(screen.reshape(-1, 2))
-            silhouette = path_data(loop, [0, len(loop)])
+            # The underlay is clipped to it less half a pixel, off the
+            # antialiased rim, whose pixels then keep their exact coverage.
+            loop = np.rint(outline.inset(outline.hull(screen.reshape(-1, 2)), 0.5 * scale)).astype(np.int64)
+            silhouette = path_data(loop, [0, len(loop)]) if len(loop) >= 3 else ""
         elif shaded.any():
             silhouette = path_data(*outline.union(screen[shaded])[:2])
     return layers, silhouette

@@ -7,10 +7,11 @@ commands after an absolute ``M``, formatted for whole arrays at once.
 
 The facets are defined once in ``<defs>`` and drawn twice with ``<use>``:
 first with a stroke in each path's own colour, clipped to the silhouette
-(the *underlay*), then exactly, unstroked. Antialiasing lets the underlay,
-not the background, show through the shared edges: that is what removes the
-seams (the conflation artefact) without moving any edge or growing the
-silhouette, for the cost of one ``stroke`` attribute per path.
+(the *underlay*; for one convex shape, to the silhouette moved half a pixel
+inwards, off the antialiased rim), then exactly, unstroked. Antialiasing
+lets the underlay, not the background, show through the shared edges: that
+is what removes the seams (the conflation artefact) without moving any
+edge, for the cost of one ``stroke`` attribute per path.
 """
 
 from __future__ import annotations

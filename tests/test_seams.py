@@ -53,3 +53,17 @@ def test_underlay_costs_a_few_bytes_and_no_silhouette_growth(monkeypatch):
     # The underlay is clipped to the silhouette: it never covers a pixel that
     # the exact fills leave entirely ground or shadow.
     assert not np.any(outside_b & ~outside_a)
+
+
+def test_the_rim_keeps_its_exact_coverage():
+    """The underlay stays off the antialiased rim of a convex shape: a black
+    sphere on white covers its rim pixels as much as the exact disc does."""
+    from svgfacets.reference import reference
+
+    scene = svgfacets.Scene([svgfacets.sphere(meridians=256, parallels=128, ramp=["#000000", "#000000"])],
+                            canvas=svgfacets.Canvas(width=200, height=200, background="#ffffff"))
+    exact = (reference(scene, scale=8).shape >= 0).reshape(200, 8, 200, 8).mean(axis=(1, 3))
+    rim = (exact > 0.02) & (exact < 0.98)
+    coverage = 1 - svgfacets.rasterize(svgfacets.render(scene))[..., 0] / 255.0
+    assert rim.sum() > 300
+    assert abs(coverage[rim].mean() - exact[rim].mean()) < 0.05
