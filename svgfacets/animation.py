@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .svg import number_text
 from .validate import SceneError, number
 
 
@@ -113,7 +114,7 @@ def animated_svg(texts: list[str], animation: Animation, title: str = "svgfacets
     repeat = 'repeatCount="indefinite"' if animation.loop else 'repeatCount="1" fill="freeze"'
     parts = ['<?xml version="1.0" encoding="utf-8"?>\n', opening,
              f"<title>{escape(title)}</title>",
-             f"<desc>{count} frames, {_seconds(animation.duration)}s, "
+             f"<desc>{count} frames, {number_text(animation.duration)}s, "
              f"{'looping' if animation.loop else 'once'}</desc>"]
     for k, text in enumerate(texts):
         _, body = _frame_body(text, k)
@@ -150,42 +151,30 @@ def strip(texts: list[str], count: int = 6, columns: int = 3, title: str = "fram
     rows = -(-len(chosen) // columns)
     parts = [f'<?xml version="1.0" encoding="utf-8"?>\n<svg xmlns="http://www.w3.org/2000/svg" '
              f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{width * columns}" '
-             f'height="{height * rows}" viewBox="0 0 {_number(cell_w * columns)} {_number(cell_h * rows)}">'
+             f'height="{height * rows}" viewBox="0 0 {number_text(cell_w * columns)} {number_text(cell_h * rows)}">'
              f'<title>{escape(title)}</title><defs><clipPath id="cell">'
-             f'<rect width="{_number(cell_w)}" height="{_number(cell_h)}"/></clipPath></defs>']
+             f'<rect width="{number_text(cell_w)}" height="{number_text(cell_h)}"/></clipPath></defs>']
     for slot, k in enumerate(chosen.tolist()):
         _, body = _frame_body(texts[k], k)
         x, y = cell_w * (slot % columns), cell_h * (slot // columns)
         # Groups moved into place (cairosvg is slow with nested <svg> elements).
-        parts.append(f'<g transform="translate({_number(x)},{_number(y)})"><g clip-path="url(#cell)">'
+        parts.append(f'<g transform="translate({number_text(x)},{number_text(y)})"><g clip-path="url(#cell)">'
                      f'{body}</g></g>')
     parts.append("</svg>")
     return "".join(parts)
-
-
-def _number(value: float) -> str:
-    return f"{value:.3f}".rstrip("0").rstrip(".") or "0"
 
 
 def _switch(k: int, count: int, duration: float, repeat: str) -> str:
     """A discrete SMIL animation showing frame k during [k/n, (k+1)/n) of each cycle."""
     start, end = k / count, (k + 1) / count
     if k == 0:
-        values, times = "visible;hidden", f"0;{_fraction(end)}"
+        values, times = "visible;hidden", f"0;{number_text(end, 6)}"
     elif k == count - 1:
-        values, times = "hidden;visible", f"0;{_fraction(start)}"
+        values, times = "hidden;visible", f"0;{number_text(start, 6)}"
     else:
-        values, times = "hidden;visible;hidden", f"0;{_fraction(start)};{_fraction(end)}"
+        values, times = "hidden;visible;hidden", f"0;{number_text(start, 6)};{number_text(end, 6)}"
     return (f'<animate attributeName="visibility" calcMode="discrete" values="{values}" '
-            f'keyTimes="{times}" dur="{_seconds(duration)}s" {repeat}/>')
-
-
-def _fraction(value: float) -> str:
-    return f"{value:.6f}".rstrip("0").rstrip(".") or "0"
-
-
-def _seconds(value: float) -> str:
-    return f"{value:.3f}".rstrip("0").rstrip(".")
+            f'keyTimes="{times}" dur="{number_text(duration)}s" {repeat}/>')
 
 
 def progress_bar(done: int, total: int, stream=None) -> None:

@@ -61,6 +61,16 @@ def hex_color(rgb) -> str:
     return "#%02x%02x%02x" % tuple(int(c) for c in rgb)
 
 
+def css_color(value: str, key: str = "color") -> str:
+    """Any accepted colour written as '#rrggbb'."""
+    return hex_color(parse_color(value, key))
+
+
+def hex_table(ramp: np.ndarray) -> np.ndarray:
+    """``(256,)`` array of '#rrggbb' strings for a ramp, formatted once."""
+    return np.array(["#%02x%02x%02x" % tuple(c) for c in ramp.tolist()])
+
+
 def named_ramp(full) -> np.ndarray:
     """The seed's ramp for a full colour: ``i * full / 255`` below 205, then whitening.
 

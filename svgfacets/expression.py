@@ -440,7 +440,7 @@ def _bracket_depth(source: str) -> int:
 
 def _check_size(tree: ast.Expression, key: str) -> None:
     """Count expression nodes and their nesting without recursion."""
-    nodes, deepest = 0, 0
+    nodes = 0
     stack = [(tree, 0)]
     while stack:
         node, depth = stack.pop()

@@ -36,7 +36,7 @@ def orient(polygons: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return flipped, np.abs(area2)
 
 
-def union(polygons: np.ndarray, groups: np.ndarray | None = None, *, total: bool = False):
+def union(polygons: np.ndarray, groups: np.ndarray | None = None):
     """Boundary loops of the union of each group of polygons.
 
     Parameters
@@ -46,9 +46,6 @@ def union(polygons: np.ndarray, groups: np.ndarray | None = None, *, total: bool
     groups : (m,) int, optional
         Polygons of different groups never cancel each other's edges (one
         group per colour band, say). Default: a single group.
-    total : bool
-        Also return the loops of the union of all groups together (the
-        silhouette of all bands), sharing the work.
 
     Returns
     -------
@@ -58,15 +55,13 @@ def union(polygons: np.ndarray, groups: np.ndarray | None = None, *, total: bool
         Loop ``i`` is ``points[starts[i]:starts[i + 1]]``.
     loop_groups : (L,) int64
         The group of each loop; loops are sorted by group.
-
-    With ``total=True``, a pair ``(per_group, all_groups)`` of such triples.
     """
     m, k, _ = polygons.shape
     groups = np.zeros(m, dtype=np.int64) if groups is None else np.asarray(groups, dtype=np.int64)
     polygons, area2 = orient(polygons)
     polygons, groups = polygons[area2 > 0], groups[area2 > 0]
     if len(polygons) == 0:
-        return (_EMPTY, _EMPTY) if total else _EMPTY
+        return _EMPTY
     # Vertex ids by position; shared by every group.
     positions, vertex = _vertex_ids(polygons.reshape(-1, 2))
     vertex = vertex.reshape(len(polygons), k)
@@ -78,10 +73,7 @@ def union(polygons: np.ndarray, groups: np.ndarray | None = None, *, total: bool
     low, high = np.minimum(start, end), np.maximum(start, end)
     sign = np.where(start < end, 1, -1)
     edge = low * count + high
-    per_group = _cancel(owner, edge, sign, positions, count)
-    if not total:
-        return per_group
-    return per_group, _cancel(np.zeros_like(owner), edge, sign, positions, count)
+    return _cancel(owner, edge, sign, positions, count)
 
 
 _EMPTY = (np.zeros((0, 2), np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64))

@@ -536,7 +536,6 @@ class _Revolution(_HeightField):
         return self.f(r=np.hypot(x, y))
 
     def interval(self, o, d):
-        n = len(o)
         flat = math.hypot(d[0], d[1])
         if flat < 1e-12:                          # along the axis
             inside = np.hypot(o[:, 0], o[:, 1]) <= self.radius

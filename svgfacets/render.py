@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import outline, svg
-from .colors import hex_color
+from .colors import css_color, hex_table
 from .facets import Facets, tessellate
 from .geometry import clip_above, unit_normals
 from .lighting import shade
@@ -129,7 +129,7 @@ def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
         d = path_data(loop, np.array([0, len(loop)]))
     else:
         d = path_data(*outline.union(screen)[:2])
-    return Layer(d, hex_color_of(ground.shadow_color))
+    return Layer(d, css_color(ground.shadow_color))
 
 
 def untwist(quads: np.ndarray) -> np.ndarray:
@@ -209,13 +209,14 @@ def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     ground = None
     if scene.ground is not None:
         g = grid(camera.project(scene.ground.polygon()), scale)
-        ground = Layer(polygons_data(g[None]), hex_color_of(scene.ground.color))
+        ground = Layer(polygons_data(g[None]), css_color(scene.ground.color))
         if camera.eye[2] < 0:
             shadow = None                       # the shadow lies on the side not seen
-    ramps = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
+    # Every shape's colours as '#rrggbb', (shapes, 256), formatted once.
+    tables = np.stack([hex_table(s.palette(scene.light)) for s in scene.shapes]) if scene.shapes else None
     groups, methods = [], []
     for side in sides:
-        groups.append(facet_group(scene, *side, camera, ramps, stats))
+        groups.append(facet_group(scene, *side, camera, tables, stats))
         methods.append(stats.order)
     if len(sides) > 1:
         # Name each side: the far side of the ground is drawn first.
@@ -226,11 +227,11 @@ def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     description = scene.canvas.description or (
         f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled; "
         f"order: {stats.order or 'none'}; {stats.paths} paths")
-    return Picture(scene.canvas.width, scene.canvas.height, scale, hex_color_of(scene.canvas.background),
+    return Picture(scene.canvas.width, scene.canvas.height, scale, css_color(scene.canvas.background),
                    scene.canvas.title, description, ground, shadow, groups, ground_slot)
 
 
-def facet_group(scene, facets, normals, indices, camera, ramps, stats):
+def facet_group(scene, facets, normals, indices, camera, tables, stats):
     """Layers and silhouette of one batch of facets (one side of the ground)."""
     scale = _scale(scene)
     screen = grid(camera.project(facets.corners), scale)
@@ -239,7 +240,7 @@ def facet_group(scene, facets, normals, indices, camera, ramps, stats):
     silhouette, layers = "", []
     if one_convex_shape(scene) and scene.order == "auto" and wire.any():
         stats.order = "cull (one closed convex shape)"
-        layers = wire_edges(screen, ramps[0])
+        layers = wire_edges(screen, tables[0])
     elif len(facets):
         free, sequence, parents, stats.order = arrange(scene, facets, normals, camera, scale)
         # Wireframe facets that overlap nothing are drawn one by one (a band
@@ -250,10 +251,10 @@ def facet_group(scene, facets, normals, indices, camera, ramps, stats):
             sequence = np.concatenate([_pad_corners(facets.corners[lone], width), _pad_corners(sequence, width)])
             parents = np.concatenate([lone, parents])
         free &= ~wire
-        layers = bands(screen[free], facets.shape[free], indices[free], ramps)
+        layers = bands(screen[free], facets.shape[free], indices[free], tables)
         if len(parents):
             layers += runs(grid(camera.project(sequence), scale), indices[parents], facets.shape[parents],
-                           wire[parents], ramps, scene.canvas.background)
+                           wire[parents], tables, scene.canvas.background)
         shaded = ~wire
         if one_convex_shape(scene):
             # The bands of one convex shape cover its projection: their hull.
@@ -338,7 +339,7 @@ def _pad_corners(corners: np.ndarray, width: int) -> np.ndarray:
     return np.concatenate([corners, pad], axis=1)
 
 
-def bands(screen, shape, indices, ramps) -> list[Layer]:
+def bands(screen, shape, indices, tables) -> list[Layer]:
     """One path per colour: the outline of all facets of one shape and ramp index.
 
     For facets whose drawing order does not matter (the visible facets of
@@ -350,15 +351,14 @@ def bands(screen, shape, indices, ramps) -> list[Layer]:
     # Brightest first: the underlay's strokes of darker bands then lie over
     # brighter ones, never the reverse (measured: fewer out-of-range pixels
     # where narrow specular bands crowd together, tests/test_seams.py).
-    values, group = np.unique((255 - indices) * len(ramps) + shape, return_inverse=True)
+    values, group = np.unique((255 - indices) * len(tables) + shape, return_inverse=True)
     points, starts, loop_group = outline.union(screen, group)
     data = grouped_path_data(points, starts, loop_group, len(values))
-    tables = np.stack([_hex_table(r) for r in ramps])
-    colors = tables[values % len(ramps), 255 - values // len(ramps)].tolist()
+    colors = tables[values % len(tables), 255 - values // len(tables)].tolist()
     return [Layer(d, c, c) for d, c in zip(data, colors) if d]
 
 
-def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
+def runs(screen, indices, shape, wire, tables, background) -> list[Layer]:
     """Painter-ordered paths: consecutive facets of one colour share a path.
 
     Merging only consecutive facets keeps the drawing order exactly; a
@@ -372,10 +372,9 @@ def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
     points, starts, loop_run = outline.union(screen, run)
     data = grouped_path_data(points, starts, loop_run, int(run[-1]) + 1)
     first = np.flatnonzero(new)
-    tables = np.stack([_hex_table(r) for r in ramps])
     fills = tables[shape[first], indices[first]].tolist()
     lines = tables[shape[first], 205].tolist()
-    back = hex_color_of(background)
+    back = css_color(background)
     layers = []
     for d, fill, line, is_wire in zip(data, fills, lines, wire[first].tolist()):
         if d:
@@ -383,7 +382,7 @@ def runs(screen, indices, shape, wire, ramps, background) -> list[Layer]:
     return layers
 
 
-def wire_edges(screen, ramp) -> list[Layer]:
+def wire_edges(screen, table) -> list[Layer]:
     """The seed's ``facettes()``: every edge of the visible facets, once."""
     start = screen.reshape(-1, 2)
     end = np.roll(screen, -1, axis=1).reshape(-1, 2)
@@ -393,7 +392,7 @@ def wire_edges(screen, ramp) -> list[Layer]:
     pairs = np.concatenate([np.where(swap, end, start), np.where(swap, start, end)], axis=1)
     unique = np.unique(pairs, axis=0)
     d = path_data(unique.reshape(-1, 2), np.arange(0, 2 * len(unique) + 1, 2), closed=False)
-    return [Layer(d, None, hex_color(ramp[205]), width=1.0)] if d else []
+    return [Layer(d, None, table[205], width=1.0)] if d else []
 
 
 def _less(a, b):
@@ -401,15 +400,7 @@ def _less(a, b):
     return (a[:, 0] < b[:, 0]) | ((a[:, 0] == b[:, 0]) & (a[:, 1] < b[:, 1]))
 
 
-def _hex_table(ramp: np.ndarray) -> np.ndarray:
-    """``(256,)`` array of '#rrggbb' strings for a ramp, formatted once."""
-    return np.array(["#%02x%02x%02x" % tuple(c) for c in ramp.tolist()])
-
-
 def _scale(scene: Scene) -> int:
     return 10 ** scene.canvas.precision
 
 
-def hex_color_of(value: str) -> str:
-    from .colors import parse_color
-    return hex_color(parse_color(value))

@@ -10,6 +10,7 @@ that they equal the seed's ``(k + NN + 1) % NNN`` numbering.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -535,8 +536,9 @@ class Mesh(Shape):
     def extent(self) -> float:
         return float(np.abs(np.asarray(self.vertices)).max())
 
-    @property
+    @cached_property
     def convex(self) -> bool:
+        # Computed once per mesh: the renderer asks several times a render.
         if not self.closed or len(self.faces) * len(self.vertices) > 1_000_000:
             return False
         corners = self.corners() - np.asarray(self.center)

@@ -183,7 +183,7 @@ def _facets(drawing, layers, silhouette: str, s: int, suffix: str) -> None:
     if UNDERLAY_WIDTH and silhouette and any(layer.width is None for layer in layers):
         clip = drawing.defs.add(drawing.clipPath(id=f"silhouette{suffix}"))
         clip.add(drawing.path(d=silhouette))
-        drawing.add(drawing.use(f"#facets{suffix}", stroke_width=_number(UNDERLAY_WIDTH * s),
+        drawing.add(drawing.use(f"#facets{suffix}", stroke_width=number_text(UNDERLAY_WIDTH * s),
                                 stroke_linejoin="round", clip_path=f"url(#silhouette{suffix})"))
     drawing.add(drawing.use(f"#facets{suffix}", stroke_width="0"))
 
@@ -194,7 +194,7 @@ def _attributes(layer: Layer, scale: int) -> dict:
     if layer.stroke:
         attributes["stroke"] = layer.stroke
     if layer.width is not None:
-        attributes["stroke_width"] = _number(layer.width * scale)
+        attributes["stroke_width"] = number_text(layer.width * scale)
         attributes["stroke_linejoin"] = "round"
     return attributes
 
@@ -204,6 +204,8 @@ def _paint(layer: Layer, scale: int) -> str:
     return ";".join(f"{name.replace('_', '-')}:{value}" for name, value in _attributes(layer, scale).items())
 
 
-def _number(value: float) -> str:
-    text = f"{value:.3f}".rstrip("0").rstrip(".")
+def number_text(value: float, decimals: int = 3) -> str:
+    """A number for SVG text: at most ``decimals`` decimals, no trailing zeros."""
+    text = f"{value:.{decimals}f}".rstrip("0").rstrip(".")
     return text or "0"
+

@@ -102,7 +102,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     free[a] = free[b] = False
     if len(a) == 0:
         return Ordered(free, np.zeros((0, corners.shape[1], 3)), np.zeros(0, np.int64))
-    behind, front, crossing = _pair_constraints(corners, screen, normals, eye, depth_of, a, b, tolerance)
+    behind, front, crossing = _pair_constraints(corners, screen, depth_of, a, b, tolerance)
     involved = np.flatnonzero(~free)
     key = depth_of(corners).mean(axis=1)
     order, cycles = _peel(n, behind, front, involved, key)
@@ -141,14 +141,15 @@ def _pad(polygon: np.ndarray, width: int) -> np.ndarray:
 # Pair constraints
 
 
-def _pair_constraints(corners, screen, normals, eye, depth_of, a, b, tolerance):
+def _pair_constraints(corners, screen, depth_of, a, b, tolerance):
     """Directed constraints ``behind[i] -> front[i]`` and crossing facets."""
     overlap = _clip_convex(screen[a], screen[b])
-    # Depth of each facet's plane along the eye ray through a screen point:
-    # the ray meets plane N.(p - p0) = 0 at depth N.(q - p0) / (N.eye) for q
-    # the ray's point of depth 0; q is affine in the screen position.
-    da = _plane_depth(corners[a], normals[a], eye, depth_of, screen[a], overlap)
-    db = _plane_depth(corners[b], normals[b], eye, depth_of, screen[b], overlap)
+    # Each facet's depth plane once, whatever the number of pairs it is in.
+    involved = np.unique(np.concatenate([a, b]))
+    planes = np.zeros((len(corners), 3))
+    planes[involved] = _depth_planes(corners[involved], depth_of, screen[involved])
+    da = _depth_at(planes[a], overlap)
+    db = _depth_at(planes[b], overlap)
     difference = da - db          # > 0: a farther
     high = difference.max(axis=1)
     low = difference.min(axis=1)
@@ -161,18 +162,23 @@ def _pair_constraints(corners, screen, normals, eye, depth_of, a, b, tolerance):
     return behind, front, crossing
 
 
-def _plane_depth(corners, normals, eye, depth_of, screen, points):
-    """Depth of each facet's plane under screen points ``(m, P, 2)``."""
-    # Fit depth = c0 u + c1 v + c2 on the facet's own corners (an affine map
-    # under the parallel projection; exact for a planar facet).
+def _depth_planes(corners, depth_of, screen):
+    """(m, 3) coefficients with depth = c0 u + c1 v + c2 on each facet's plane.
+
+    Fitted on the facet's own corners: depth is an affine function of the
+    screen position under the parallel projection (exact for a planar facet).
+    """
     depth = depth_of(corners)
     u, v = screen[..., 0], screen[..., 1]
     design = np.stack([u, v, np.ones_like(u)], axis=-1)
     normal = np.einsum("mki,mkj->mij", design, design)
     right = np.einsum("mki,mk->mi", design, depth)
-    coefficients = np.linalg.solve(normal + 1e-300 * np.eye(3), right[..., None])[..., 0]
-    return (coefficients[:, None, 0] * points[..., 0] + coefficients[:, None, 1] * points[..., 1]
-            + coefficients[:, None, 2])
+    return np.linalg.solve(normal + 1e-300 * np.eye(3), right[..., None])[..., 0]
+
+
+def _depth_at(planes, points):
+    """Depth of each plane under its screen points ``(m, P, 2)``."""
+    return planes[:, None, 0] * points[..., 0] + planes[:, None, 1] * points[..., 1] + planes[:, None, 2]
 
 
 def _clip_convex(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:

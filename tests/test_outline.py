@@ -133,7 +133,7 @@ def test_groups_never_cancel_each_other():
 
 def test_total_union_of_all_groups():
     polygons = as_array([cell(0, 0), cell(1, 0), cell(0, 1), cell(5, 5)])
-    per_group, everything = union(polygons, np.array([0, 1, 1, 2]), total=True)
+    per_group, everything = union(polygons, np.array([0, 1, 1, 2])), union(polygons)
     loops, groups = loops_of(per_group)
     assert groups == [0, 1, 2]
     all_loops, all_groups = loops_of(everything)
