@@ -37,27 +37,26 @@ def median_time(scene):
 
 
 def polygons_out(scene):
+    """The render's stats: facets in (visible after culling), polygons drawn, hidden, bytes."""
     stats = Stats()
     text = svgfacets.render(scene, stats=stats)
-    import re
-    counts = [int(c) for c in re.findall(r"(\d+) polygons drawn", stats.order)]
-    return stats, sum(counts) if counts else stats.drawn, len(text.encode())
+    return stats.facets - stats.dropped - stats.culled, stats.drawn, stats.hidden, len(text.encode())
 
 
 def row(name, scene, order, oracle=True):
     scene = scene.replace(order=order)
-    stats, out, size = polygons_out(scene)
+    facets_in, out, hidden, size = polygons_out(scene)
     seconds = median_time(scene)
     wrong = wrong_pixels_against_zbuffer(scene)[0] if oracle else "-"
-    return f"| {name} | {order} | {1000 * seconds:.1f} | {stats.drawn} | {out} | {size:,} | {wrong} |"
+    return f"| {name} | {order} | {1000 * seconds:.1f} | {facets_in} | {out} | {hidden} | {size:,} | {wrong} |"
 
 
 def main():
     lines = [f"# Painter against exact order", "",
              f"Machine: {platform.machine()}, Python {platform.python_version()}; medians of {RUNS} runs "
              "in one process (absolute times are noisy; compare within a row pair).", "",
-             "| scene | order | median ms | facets in | polygons out | bytes | wrong pixels |",
-             "|---|---|---:|---:|---:|---:|---:|"]
+             "| scene | order | median ms | facets in | polygons drawn | hidden (left out) | bytes | wrong pixels |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
     for name in SCENES:
         scene = svgfacets.load_scene(ROOT / "gallery" / f"{name}.toml")
         scene = scene.replace(canvas=svgfacets.Canvas(width=400, height=320))

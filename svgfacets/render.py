@@ -10,8 +10,9 @@ from . import outline, svg
 from .colors import css_color, hex_table
 from .facets import Facets, tessellate
 from .geometry import clip_above, unit_normals
+from .hidden import covered
 from .lighting import shade
-from .ordering import cull, overlapping, painter
+from .ordering import cull, overlap_pairs, painter
 from .projection import View, view
 from .scene import Scene
 from .shadow import cast_shadow
@@ -28,7 +29,8 @@ class Stats:
     facets: int = 0
     dropped: int = 0
     culled: int = 0
-    drawn: int = 0
+    hidden: int = 0     # polygons (facets or fragments) that later ones cover
+    drawn: int = 0      # polygons drawn
     paths: int = 0
     order: str = ""
 
@@ -206,7 +208,7 @@ def _side(facets, normals, indices, z, sign):
 def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     """Order the visible facets, colour them and reduce them to paths."""
     scale = _scale(scene)
-    ground = None
+    ground = g = None
     if scene.ground is not None:
         g = grid(camera.project(scene.ground.polygon()), scale)
         ground = Layer(polygons_data(g[None]), css_color(scene.ground.color))
@@ -215,24 +217,30 @@ def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     # Every shape's colours as '#rrggbb', (shapes, 256), formatted once.
     tables = np.stack([hex_table(s.palette(scene.light)) for s in scene.shapes]) if scene.shapes else None
     groups, methods = [], []
-    for side in sides:
-        groups.append(facet_group(scene, *side, camera, tables, stats))
+    for slot, side in enumerate(sides):
+        # The batch drawn before the ground may be hidden by it, in part or all.
+        cover = g[None] if g is not None and slot < ground_slot else None
+        groups.append(facet_group(scene, *side, camera, tables, stats, cover))
         methods.append(stats.order)
     if len(sides) > 1:
         # Name each side: the far side of the ground is drawn first.
         names = ("below the ground", "above the ground") if camera.eye[2] >= 0 else ("above the ground", "below the ground")
         stats.order = " | ".join(f"{name}: {method}" for name, method in zip(names, methods))
-    stats.drawn = sum(len(side[0]) for side in sides)
     stats.paths = sum(len(layers) for layers, _ in groups)
     description = scene.canvas.description or (
-        f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled; "
+        f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled, "
+        f"{stats.hidden} hidden; "
         f"order: {stats.order or 'none'}; {stats.paths} paths")
     return Picture(scene.canvas.width, scene.canvas.height, scale, css_color(scene.canvas.background),
                    scene.canvas.title, description, ground, shadow, groups, ground_slot)
 
 
-def facet_group(scene, facets, normals, indices, camera, tables, stats):
-    """Layers and silhouette of one batch of facets (one side of the ground)."""
+def facet_group(scene, facets, normals, indices, camera, tables, stats, cover=None):
+    """Layers and silhouette of one batch of facets (one side of the ground).
+
+    ``cover`` (1, k, 2) int: a polygon drawn after the batch (the ground,
+    for the batch beyond it), which may hide some of its facets.
+    """
     scale = _scale(scene)
     screen = grid(camera.project(facets.corners), scale)
     styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
@@ -241,21 +249,28 @@ def facet_group(scene, facets, normals, indices, camera, tables, stats):
     if one_convex_shape(scene) and scene.order == "auto" and wire.any():
         stats.order = "cull (one closed convex shape)"
         layers = wire_edges(screen, tables[0])
+        stats.drawn += len(facets)
     elif len(facets):
-        free, sequence, parents, stats.order = arrange(scene, facets, normals, camera, scale)
+        free, sequence, parents, stats.order, pairs = arrange(scene, facets, normals, camera, scale)
+        ordered = grid(camera.project(sequence), scale)
+        free, shown = drop_hidden(screen, free, ordered, wire, parents, pairs, cover, scale, stats)
+        ordered, parents = ordered[shown], parents[shown]
         # Wireframe facets that overlap nothing are drawn one by one (a band
         # would lose their inner edges), before the ordered ones.
         lone = np.flatnonzero(free & wire)
         if len(lone):
-            width = max(facets.corners.shape[1], sequence.shape[1])
-            sequence = np.concatenate([_pad_corners(facets.corners[lone], width), _pad_corners(sequence, width)])
+            width = max(screen.shape[1], ordered.shape[1])
+            ordered = np.concatenate([_pad_corners(screen[lone], width), _pad_corners(ordered, width)])
             parents = np.concatenate([lone, parents])
+        drawn = free.copy()
+        drawn[parents] = True
+        stats.drawn += int(free.sum()) + len(ordered) - len(lone)
         free &= ~wire
         layers = bands(screen[free], facets.shape[free], indices[free], tables)
         if len(parents):
-            layers += runs(grid(camera.project(sequence), scale), indices[parents], facets.shape[parents],
+            layers += runs(ordered, indices[parents], facets.shape[parents],
                            wire[parents], tables, scene.canvas.background)
-        shaded = ~wire
+        shaded = ~wire & drawn
         if one_convex_shape(scene):
             # The bands of one convex shape cover its projection: their hull.
             # The underlay is clipped to it less half a pixel, off the
@@ -267,13 +282,63 @@ def facet_group(scene, facets, normals, indices, camera, tables, stats):
     return layers, silhouette
 
 
+def drop_hidden(screen, free, ordered, wire, parents, pairs, cover, scale, stats):
+    """The facets and ordered polygons still seen once the later ones are drawn.
+
+    The batch is drawn as its free facets (which overlap no other), then
+    the ordered polygons, then ``cover``: a polygon that all those drawn
+    after it cover entirely (:func:`svgfacets.hidden.covered`) is left out.
+    Wireframe polygons stay (their strokes reach beyond them). ``pairs``
+    are the overlapping facets that :func:`arrange` found (``None``: not
+    known). Returns ``(free, shown)``: the free facets kept and a mask
+    over ``ordered``.
+    """
+    shown = np.ones(len(ordered), dtype=bool)
+    if cover is None and len(ordered) < 2:
+        return free, shown
+    inner = None if pairs is None else _fragment_pairs(pairs, parents, len(screen))
+    lists, candidates = [ordered], [~wire[parents]]
+    if cover is not None:
+        lists, candidates = [screen[free], *lists, cover], [~wire[free], *candidates, np.zeros(len(cover), bool)]
+    width = max(p.shape[1] for p in lists)
+    polygons = np.concatenate([_pad_corners(p, width) for p in lists])
+    candidates = np.concatenate(candidates)
+    before = len(lists[0]) if cover is not None else 0
+    if cover is not None and inner is not None:
+        # Free facets overlap no other facet; every polygon may lie under the cover.
+        end = len(polygons) - len(cover)
+        inner = (np.concatenate([inner[0] + before, np.repeat(np.arange(end), len(cover))]),
+                 np.concatenate([inner[1] + before, np.tile(np.arange(end, len(polygons)), end)]))
+    hidden = covered(polygons, candidates, unit=scale, pairs=inner)
+    stats.hidden += int(hidden.sum())
+    if cover is not None:
+        free = free.copy()
+        free[np.flatnonzero(free)[hidden[:before]]] = False
+    return free, ~hidden[before:before + len(ordered)]
+
+
+def _fragment_pairs(pairs, parents, n):
+    """Pairs of facets -> pairs of the ordered polygons (fragments) they became, ``a < b``."""
+    a, b = pairs
+    order = np.argsort(parents, kind="stable")
+    counts = np.bincount(parents, minlength=n)
+    start = np.cumsum(counts) - counts
+    combos = counts[a] * counts[b]
+    row = np.repeat(np.arange(len(a)), combos)
+    local = np.arange(int(combos.sum())) - np.repeat(np.cumsum(combos) - combos, combos)
+    first = order[start[a][row] + local // counts[b][row]]
+    second = order[start[b][row] + local % counts[b][row]]
+    return np.minimum(first, second), np.maximum(first, second)
+
+
 def arrange(scene, facets, normals, camera, scale):
     """Which facets need an order, and that order, by the scene's method.
 
-    Returns ``(free, sequence, parents, description)``: ``free`` (n,) marks
-    facets that overlap no other (drawn in any order, as colour bands);
-    ``sequence`` (m, K, 3) holds the others, or their fragments, back to
-    front, and ``parents`` (m,) the facet of each.
+    Returns ``(free, sequence, parents, description, pairs)``: ``free``
+    (n,) marks facets that overlap no other (drawn in any order, as colour
+    bands); ``sequence`` (m, K, 3) holds the others, or their fragments,
+    back to front, and ``parents`` (m,) the facet of each; ``pairs`` the
+    overlapping facets found, ``(a, b)`` arrays (``None`` when not known).
 
     * one closed convex shape (``auto``): culling alone, nothing to order;
     * ``painter``: the seed's sort on each facet's mean depth;
@@ -282,15 +347,18 @@ def arrange(scene, facets, normals, camera, scale):
       proven for every overlapping pair, splitting only facets in cycles.
     """
     n = len(facets)
+    nothing = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if scene.order == "auto" and one_convex_shape(scene):
-        return np.ones(n, bool), facets.corners[:0], np.zeros(0, np.int64), "cull (one closed convex shape)"
+        return np.ones(n, bool), facets.corners[:0], np.zeros(0, np.int64), "cull (one closed convex shape)", nothing
     if scene.order in ("painter", "given"):
         order = (painter(camera.depth(facets.corners).mean(axis=1)) if scene.order == "painter"
                  else np.arange(n))
-        free = ~overlapping(grid(camera.project(facets.corners), scale))
+        pairs = overlap_pairs(grid(camera.project(facets.corners), scale))
+        free = np.zeros(n, dtype=bool) if pairs is None else ~np.isin(np.arange(n), np.concatenate(pairs))
         kept = order[~free[order]]
         name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
-        return free, facets.corners[kept], kept, f"{name}; {int((~free).sum())} of {n} facets overlap others"
+        return (free, facets.corners[kept], kept, f"{name}; {int((~free).sum())} of {n} facets overlap others",
+                pairs)
     size = max([s.extent() for s in scene.shapes], default=1.0)
     try:
         ordered = exact_order(facets.corners, camera.project(facets.corners), normals, camera.eye,
@@ -299,11 +367,12 @@ def arrange(scene, facets, normals, camera, scale):
         if scene.order == "exact":
             raise SceneError("order", f"'exact' would examine {error}; use order = 'painter' or 'auto'") from None
         order = painter(camera.depth(facets.corners).mean(axis=1))
-        return np.zeros(n, bool), facets.corners[order], order, f"painter (exact skipped: {error})"
+        return np.zeros(n, bool), facets.corners[order], order, f"painter (exact skipped: {error})", None
     drawn = int(ordered.free.sum()) + len(ordered.parents)
     return (ordered.free, ordered.polygons, ordered.parents,
             f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "
-            f"{ordered.cyclic} in cycles, {ordered.split} split; {drawn} polygons drawn")
+            f"{ordered.cyclic} in cycles, {ordered.split} split; {drawn} polygons ordered",
+            ordered.overlaps)
 
 
 def draw_list(scene: Scene):
@@ -321,7 +390,7 @@ def draw_list(scene: Scene):
     ramps = np.stack([s.palette(scene.light) for s in scene.shapes])
     polygons, colors, shapes = [], [], []
     for facets, normals, indices in sides:
-        free, sequence, parents, _ = arrange(scene, facets, normals, camera, _scale(scene))
+        free, sequence, parents, _, _ = arrange(scene, facets, normals, camera, _scale(scene))
         width = max(facets.corners.shape[1], sequence.shape[1])
         polygons.append(np.concatenate([_pad_corners(facets.corners[free], width), _pad_corners(sequence, width)]))
         owners = np.concatenate([np.flatnonzero(free), parents])

@@ -56,6 +56,8 @@ class Ordered:
         colour and shape).
     pairs, cyclic, split : int
         Overlapping pairs, facets in cycles, facets split.
+    overlaps : (a, b) int arrays
+        Those pairs of facets (``a < b``).
     """
 
     free: np.ndarray
@@ -64,6 +66,7 @@ class Ordered:
     pairs: int = 0
     cyclic: int = 0
     split: int = 0
+    overlaps: tuple = (np.zeros(0, np.int64), np.zeros(0, np.int64))
 
 
 def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, eye: np.ndarray,
@@ -128,7 +131,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
         parents.extend(owners)
     width = max(len(p) for p in pieces)
     polygons = np.stack([_pad(p, width) for p in pieces])
-    return Ordered(free, polygons, np.asarray(parents, dtype=np.int64), len(a), cyclic, split)
+    return Ordered(free, polygons, np.asarray(parents, dtype=np.int64), len(a), cyclic, split, (a, b))
 
 
 def _pad(polygon: np.ndarray, width: int) -> np.ndarray:

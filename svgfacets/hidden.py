@@ -1,0 +1,275 @@
+"""Fully hidden polygons: those that the polygons drawn after them cover.
+
+In a painter's picture a polygon whose every point is painted over later
+changes nothing but the file's size (and, through antialiasing, the
+conflation seams of its coverers' edges: without it the picture is closer to
+the exact one). :func:`covered` finds them, in whole arrays:
+
+1. candidate pairs are the overlapping ones (:func:`svgfacets.ordering.overlap_pairs`);
+   the later polygon of a pair is an *occluder* of the earlier one;
+2. a polygon is a candidate only if it is convex and each of its corners
+   lies in some convex occluder (a necessary condition, cheap);
+3. each candidate is then subtracted, occluder after occluder: ``F - G``
+   for convex ``G`` is the union of ``F``'s parts beyond each edge of ``G``
+   (convex pieces, clipped in one batch for all candidates per round).
+   A candidate whose pieces all vanish is hidden.
+
+The answer errs only towards keeping: a polygon is reported hidden only
+when what is left of it has an area below :data:`SPECK` px^2 (rounding of
+the clipped corners); candidates with too many occluders or pieces are kept.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import clip_halfspace
+from .ordering import overlap_pairs
+
+#: Area (px^2) below which what is left of a polygon counts as nothing.
+SPECK = 1e-6
+#: A candidate with more occluders than this is kept without a test.
+MAX_OCCLUDERS = 32
+#: A candidate split into more pieces than this is kept.
+MAX_PIECES = 64
+#: Rounds before which each piece's centroid is tested against the
+#: occluders still to come: one seen proves its polygon visible at once.
+CHECKS = (0, 1, 2, 4, 8, 16, 32)
+
+
+def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pairs=None) -> np.ndarray:
+    """Which polygons the later ones cover entirely, ``(m,) bool``.
+
+    Parameters
+    ----------
+    polygons : (m, k, 2) float or int
+        Screen polygons in drawing order (first drawn first); short ones
+        repeat their last corner.
+    candidates : (m,) bool
+        The polygons that may be reported (others only occlude).
+    unit : float
+        Screen units per px (the SVG grid's scale), for :data:`SPECK`.
+    pairs : (a, b) index arrays, a < b, optional
+        Pairs that may overlap, when the caller knows them (by default
+        :func:`svgfacets.ordering.overlap_pairs`); more are harmless.
+    """
+    polygons = np.asarray(polygons, dtype=np.float64)
+    m = len(polygons)
+    hidden = np.zeros(m, dtype=bool)
+    if m < 2 or not candidates.any():
+        return hidden
+    convex = _convex(polygons)
+    # A candidate that is not convex (a sliver that rounding folded, a
+    # bow-tie) is tested by its convex hull, which holds it.
+    folded = np.flatnonzero(candidates & ~convex)
+    if len(folded):
+        polygons = polygons.copy()
+        polygons[folded] = _hulls(polygons[folded])
+    pairs = overlap_pairs(polygons) if pairs is None else pairs
+    if pairs is None:
+        return hidden                           # too many pairs: keep everything
+    back, front = pairs                         # back < front: front is drawn later
+    usable = candidates[back] & (convex[back] | np.isin(back, folded)) & convex[front]
+    back, front = back[usable], front[usable]
+    back, front, held = _corners_covered(polygons, back, front, m)
+    if len(back) == 0:
+        return hidden
+    # Per candidate, the occluders holding most of its corners first: they
+    # cover the most, so hidden candidates run out of pieces in few rounds.
+    order = np.lexsort((front, -held, back))
+    back, front = back[order], front[order]
+    tested, counts = np.unique(back, return_counts=True)
+    few = counts <= MAX_OCCLUDERS
+    tested, counts = tested[few], counts[few]
+    keep = np.isin(back, tested)
+    back, front = back[keep], front[keep]
+    first = np.zeros(m, np.int64)
+    number = np.zeros(m, np.int64)
+    first[tested] = np.cumsum(counts) - counts
+    number[tested] = counts
+    visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
+    hidden[tested] = ~visible[tested]
+    return hidden
+
+
+def _convex(polygons: np.ndarray) -> np.ndarray:
+    """Polygons that are convex, simple and of nonzero area, ``(m,) bool``.
+
+    Turns are taken between consecutive edges of nonzero length (repeated
+    corners are skipped); convex means they all turn one way, once around.
+    """
+    edges = np.roll(polygons, -1, axis=1) - polygons
+    nonzero = np.any(edges != 0, axis=-1)
+    k = edges.shape[1]
+    following = np.broadcast_to((np.arange(k) + 1) % k, nonzero.shape).copy()
+    for _ in range(k):          # k corners at most: step over zero edges
+        following = np.where(np.take_along_axis(nonzero, following, axis=1), following, (following + 1) % k)
+    after = np.take_along_axis(edges, following[..., None], axis=1)
+    cross = np.where(nonzero, edges[..., 0] * after[..., 1] - edges[..., 1] * after[..., 0], 0.0)
+    dot = (edges * after).sum(axis=-1)
+    total = np.where(nonzero, np.arctan2(cross, dot), 0.0).sum(axis=1)
+    one_way = ~(np.any(cross > 0, axis=1) & np.any(cross < 0, axis=1))
+    return one_way & (np.abs(np.abs(total) - 2 * np.pi) < 1e-6) & (_area(polygons) != 0)
+
+
+def _hulls(polygons: np.ndarray) -> np.ndarray:
+    """The convex hull of each polygon's corners, same shape (gift wrapping, counter-clockwise
+    in a y-up frame; short hulls repeat their last corner)."""
+    m, k, _ = polygons.shape
+    rows = np.arange(m)
+    start = np.lexsort((polygons[..., 1], polygons[..., 0]), axis=-1)[:, 0]     # leftmost, then lowest
+    hull = np.empty_like(polygons)
+    current = start
+    done = np.zeros(m, dtype=bool)
+    for step in range(k):       # at most k hull corners
+        point = polygons[rows, current]
+        hull[:, step] = np.where(done[:, None], hull[:, step - 1], point)
+        # the next corner: every other corner lies left of (or on) point -> next
+        relative = polygons - point[:, None]
+        candidate = np.where(np.all(relative == 0, axis=-1), -1, np.arange(k)[None, :])
+        best = np.argmax(candidate >= 0, axis=1)
+        for j in range(k):
+            a = relative[rows, best]
+            b = relative[:, j]
+            cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+            farther = (cross == 0) & ((b * b).sum(-1) > (a * a).sum(-1))
+            better = (candidate[:, j] >= 0) & ((cross < 0) | farther)
+            best = np.where(better, j, best)
+        done |= best == start
+        current = best
+    return hull
+
+
+def _area(polygons: np.ndarray) -> np.ndarray:
+    """Signed (shoelace) area of each polygon."""
+    x, y = polygons[..., 0], polygons[..., 1]
+    return 0.5 * (x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1)
+
+
+def _inward(occluders: np.ndarray):
+    """Each occluder's edges as inward half-planes: normals (q, k, 2), offsets (q, k), proper (q, k)."""
+    start = occluders
+    edge = np.roll(occluders, -1, axis=1) - start
+    sign = np.sign(_area(occluders))[:, None, None]
+    normal = sign * np.stack([-edge[..., 1], edge[..., 0]], axis=-1)
+    offset = -(normal * start).sum(axis=-1)
+    return normal, offset, np.any(edge != 0, axis=-1)
+
+
+def _inside(points: np.ndarray, occluders: np.ndarray) -> np.ndarray:
+    """``(q, p) bool``: each row's points lie in its convex occluder (closed, to rounding)."""
+    normal, offset, proper = _inward(occluders)
+    values = np.einsum("qed,qcd->qec", normal, points) + offset[..., None]
+    scale = np.linalg.norm(normal, axis=-1)[..., None]
+    return np.all((values >= -1e-9 * scale) | ~proper[..., None], axis=1)
+
+
+def _corners_covered(polygons, back, front, m):
+    """The pairs whose back polygon has every corner inside some of its occluders,
+    with how many of those corners each pair's occluder holds."""
+    if len(back) == 0:
+        return back, front, back
+    inside = _inside(polygons[back], polygons[front])           # (pairs, corners)
+    k = polygons.shape[1]
+    hits = np.zeros(m * k, dtype=bool)
+    np.logical_or.at(hits, (back[:, None] * k + np.arange(k)).ravel(), inside.ravel())
+    keep = hits.reshape(m, k).all(axis=1)[back]
+    return back[keep], front[keep], inside[keep].sum(axis=1)
+
+
+def _seen(pieces, owner, polygons, first, number, front, step):
+    """``(q,) bool``: the piece's centroid lies in none of its owner's occluders from ``step`` on.
+
+    The centroid is inside the (convex) piece, so the owner then shows there.
+    """
+    left = number[owner] - step
+    row = np.repeat(np.arange(len(owner)), left)
+    at = first[owner][row] + step + (np.arange(len(row)) - np.repeat(np.cumsum(left) - left, left))
+    centroids = pieces.mean(axis=1)
+    held = _inside(centroids[row][:, None], polygons[front[at]])[:, 0]
+    return np.bincount(row[held], minlength=len(owner)) == 0
+
+
+def _subtract_all(polygons, tested, first, number, front, speck, m):
+    """Subtract each tested polygon's occluders in turn; ``(m,) bool`` still visible."""
+    visible = np.zeros(m, dtype=bool)
+    pieces, owner = polygons[tested], tested.copy()
+    step = 0
+    while len(owner):
+        done = number[owner] <= step
+        visible[owner[done]] = True             # pieces survive every occluder
+        pieces, owner = pieces[~done], owner[~done]
+        if len(owner) == 0:
+            break
+        if step in CHECKS:
+            seen = _seen(pieces, owner, polygons, first, number, front, step)
+            if seen.any():
+                shows = np.zeros(m, dtype=bool)
+                shows[owner[seen]] = True
+                visible |= shows
+                pieces, owner = pieces[~shows[owner]], owner[~shows[owner]]
+                if len(owner) == 0:
+                    break
+        occluders = _compact(polygons[front[first[owner] + step]])
+        pieces, owner = _subtract(pieces, owner, occluders, speck)
+        many = np.bincount(owner, minlength=m) > MAX_PIECES
+        if many.any():
+            visible |= many
+            keep = ~many[owner]
+            pieces, owner = pieces[keep], owner[keep]
+        step += 1
+    return visible
+
+
+def _subtract(pieces, owner, occluders, speck):
+    """``piece - occluder`` for each row, as convex pieces (at most one per occluder edge).
+
+    Beyond edge ``e`` and within the edges before it is one piece; within
+    every edge is the part the occluder covers, dropped. Both sides of an
+    edge are clipped in one call.
+    """
+    normal, offset, proper = _inward(occluders)
+    values = np.einsum("qed,qcd->qec", normal, pieces) + offset[..., None]     # (q, edges, corners)
+    rounding = 1e-9 * np.linalg.norm(normal, axis=-1)[..., None]
+    # A piece wholly beyond one edge is untouched; wholly within all, gone.
+    apart = np.any(np.all(values <= rounding, axis=2) & proper, axis=1)
+    within = np.all(np.all(values >= -rounding, axis=2) | ~proper, axis=1)
+    cut = ~apart & ~within
+    untouched, kept_owner = pieces[apart], owner[apart]
+    pieces, owner, normal, offset, proper = pieces[cut], owner[cut], normal[cut], offset[cut], proper[cut]
+    q = len(pieces)
+    remaining = pieces
+    out_pieces, out_owner = [untouched], [kept_owner]
+    for e in range(occluders.shape[1] if q else 0):
+        values = (remaining * normal[:, None, e]).sum(-1) + offset[:, e, None]
+        both, _ = clip_halfspace(np.concatenate([remaining, remaining]), np.concatenate([-values, values]),
+                                 width=2 * remaining.shape[1])
+        beyond, remaining = both[:q], _compact(both[q:])
+        keep = proper[:, e] & (np.abs(_area(beyond)) > speck)
+        out_pieces.append(_compact(beyond[keep]))
+        out_owner.append(owner[keep])
+    width = max(p.shape[1] for p in out_pieces)
+    pieces = np.concatenate([_pad(p, width) for p in out_pieces])
+    return pieces, np.concatenate(out_owner)
+
+
+def _compact(polygons: np.ndarray) -> np.ndarray:
+    """Drop corners equal to the one before them, and the columns then unused."""
+    if len(polygons) == 0:
+        return polygons[:, :3]
+    repeat = np.zeros(polygons.shape[:2], dtype=bool)
+    repeat[:, 1:] = np.all(polygons[:, 1:] == polygons[:, :-1], axis=-1)
+    order = np.argsort(repeat, axis=1, kind="stable")
+    packed = np.take_along_axis(polygons, order[..., None], axis=1)
+    count = (~repeat).sum(axis=1)
+    last = np.take_along_axis(packed, (count - 1)[:, None, None], axis=1)
+    slots = np.arange(polygons.shape[1])[None, :] >= count[:, None]
+    packed = np.where(slots[..., None], last, packed)
+    return packed[:, :max(3, int(count.max()))]
+
+
+def _pad(polygons: np.ndarray, width: int) -> np.ndarray:
+    """Repeat each polygon's last corner up to ``width`` corners."""
+    if polygons.shape[1] == width:
+        return polygons
+    return np.concatenate([polygons, np.repeat(polygons[:, -1:], width - polygons.shape[1], axis=1)], axis=1)
