@@ -17,6 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 import svgfacets  # noqa: E402
 import svgfacets.svg  # noqa: E402
+from svgfacets.render import grid_scale  # noqa: E402
 from helpers import seam_pixels, loop_area, point_segment_distance  # noqa: E402
 from test_render import ellipse_outline, shadow_loops, view_of, white, wrong_pixels  # noqa: E402
 
@@ -25,7 +26,7 @@ def main():
     scene = svgfacets.seed_scene()
     text = svgfacets.render(scene)
     view = view_of(scene)
-    unit = 10 ** scene.canvas.precision
+    unit = grid_scale(scene)
     loop = shadow_loops(text)[0]
     area = abs(loop_area(loop)) / unit ** 2
     exact = np.pi / scene.light.direction[2] * view.zoom ** 2 * np.sin(np.deg2rad(scene.camera.alpha))

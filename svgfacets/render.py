@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -61,13 +61,39 @@ def resolve_tolerances(scene: Scene) -> Scene:
     """Shapes given a ``tolerance`` (px) get the step counts that meet it.
 
     The zoom comes from the camera, or from fitting the shapes as given
-    (their counts only matter here through the fitted size).
+    (their counts only matter here through the fitted size). Unless the
+    canvas sets a precision, coordinates keep the fewest decimals whose
+    rounding (at most ``sqrt(2) / 2 * 10 ** -precision`` px, a corner
+    moved to the grid) stays within a fifth of the smallest tolerance;
+    the tessellation gets what is left of each tolerance. (A fifth gave
+    the smallest files of precisions 0 to 3 in 13 of 14 sphere scenes,
+    tolerances 0.1 to 6 px: fewer decimals cost more facets.)
     """
-    if not any(s.tolerance is not None or s.shading_tolerance is not None for s in scene.shapes):
+    tolerances = [s.tolerance for s in scene.shapes if s.tolerance is not None]
+    if not tolerances and not any(s.shading_tolerance is not None for s in scene.shapes):
         return scene
+    canvas = scene.canvas
+    if canvas.precision is None and tolerances:
+        canvas = replace(canvas, precision=precision_for(min(tolerances)))
+    rounding = ROUNDING / 10 ** (1 if canvas.precision is None else canvas.precision)
     facets, _ = facets_and_normals(scene, Stats())
     camera = resolve_view(scene, facets)
-    return scene.replace(shapes=tuple(s.for_zoom(camera.zoom, scene.light, camera) for s in scene.shapes))
+    shapes = tuple(
+        (replace(s, tolerance=max(s.tolerance - rounding, s.tolerance / 5)) if s.tolerance is not None else s)
+        .for_zoom(camera.zoom, scene.light, camera) for s in scene.shapes)
+    return scene.replace(shapes=shapes, canvas=canvas)
+
+
+#: How far (px per unit of the last decimal) rounding moves a corner at most.
+ROUNDING = 0.5 * 2 ** 0.5
+
+
+def precision_for(tolerance: float) -> int:
+    """The fewest decimals (0 to 3) whose rounding stays within ``tolerance / 5`` px."""
+    for precision in range(4):
+        if ROUNDING / 10 ** precision <= tolerance / 5:
+            return precision
+    return 3
 
 
 def lit_facets(scene: Scene, stats: Stats):
@@ -124,7 +150,7 @@ def shadow_layer(scene, facets, normals, two_sided, camera) -> Layer | None:
     flat = camera.project(polygons)
     if flat.shape[1] == 4:
         flat = untwist(flat)
-    screen = grid(flat, _scale(scene))
+    screen = grid(flat, grid_scale(scene))
     if one_convex_shape(scene):
         # The shadow of a convex body is convex: the hull of its corners' shadows.
         loop = outline.hull(screen.reshape(-1, 2))
@@ -207,7 +233,7 @@ def _side(facets, normals, indices, z, sign):
 
 def compose(scene, sides, ground_slot, camera, shadow, stats) -> Picture:
     """Order the visible facets, colour them and reduce them to paths."""
-    scale = _scale(scene)
+    scale = grid_scale(scene)
     ground = g = None
     if scene.ground is not None:
         g = grid(camera.project(scene.ground.polygon()), scale)
@@ -241,7 +267,7 @@ def facet_group(scene, facets, normals, indices, camera, tables, stats, cover=No
     ``cover`` (1, k, 2) int: a polygon drawn after the batch (the ground,
     for the batch beyond it), which may hide some of its facets.
     """
-    scale = _scale(scene)
+    scale = grid_scale(scene)
     screen = grid(camera.project(facets.corners), scale)
     styles = np.array([s.style == "wireframe" for s in scene.shapes], dtype=bool)
     wire = styles[facets.shape] if len(facets) else np.zeros(0, bool)
@@ -390,7 +416,7 @@ def draw_list(scene: Scene):
     ramps = np.stack([s.palette(scene.light) for s in scene.shapes])
     polygons, colors, shapes = [], [], []
     for facets, normals, indices in sides:
-        free, sequence, parents, _, _ = arrange(scene, facets, normals, camera, _scale(scene))
+        free, sequence, parents, _, _ = arrange(scene, facets, normals, camera, grid_scale(scene))
         width = max(facets.corners.shape[1], sequence.shape[1])
         polygons.append(np.concatenate([_pad_corners(facets.corners[free], width), _pad_corners(sequence, width)]))
         owners = np.concatenate([np.flatnonzero(free), parents])
@@ -469,7 +495,8 @@ def _less(a, b):
     return (a[:, 0] < b[:, 0]) | ((a[:, 0] == b[:, 0]) & (a[:, 1] < b[:, 1]))
 
 
-def _scale(scene: Scene) -> int:
-    return 10 ** scene.canvas.precision
+def grid_scale(scene: Scene) -> int:
+    """viewBox units per px: ``10 ** precision`` (1 decimal unless resolved otherwise)."""
+    return 10 ** (1 if scene.canvas.precision is None else scene.canvas.precision)
 
 

@@ -35,8 +35,10 @@ class Canvas:
 
     ``precision`` is the number of decimals of a pixel kept in coordinates
     (0 to 3): coordinates are written as integers in a viewBox scaled by
-    ``10 ** precision``. ``margin`` is the free border (px) kept when the
-    camera fits the scene.
+    ``10 ** precision``. Left out (``None``), it is 1, or, when shapes give
+    a ``tolerance``, the fewest decimals whose rounding stays within a
+    fifth of the smallest (:func:`svgfacets.render.resolve_tolerances`).
+    ``margin`` is the free border (px) kept when the camera fits the scene.
     """
 
     width: int = 800
@@ -44,7 +46,7 @@ class Canvas:
     background: str = "#140000"     # seed: co[20], the ramp's background index
     title: str = "svgfacets"
     description: str = ""
-    precision: int = 1
+    precision: int | None = None
     margin: float = 24.0
 
     def __post_init__(self):
@@ -53,7 +55,8 @@ class Canvas:
         colors.parse_color(self.background, "background")
         _set(self, "title", text(self.title, "title"))
         _set(self, "description", text(self.description, "description"))
-        _set(self, "precision", number(self.precision, "precision", low=0, high=3, integer=True))
+        if self.precision is not None:
+            _set(self, "precision", number(self.precision, "precision", low=0, high=3, integer=True))
         _set(self, "margin", number(self.margin, "margin", low=0))
 
 

@@ -120,37 +120,70 @@ class Sphere(Shape):
         return replace(self, meridians=around, parallels=along, tolerance=None, shading_tolerance=None)
 
     def _fewest(self, zoom, tolerance, view):
-        """Few facets whose outline stays within ``tolerance`` px.
+        """The fewest facets whose outline stays within ``tolerance`` px.
 
-        Each edge direction's sagitta gets 0.6 of the tolerance (along the
-        outline the two add up only in part); with a view, the outline is
-        then measured and both counts grow by 4 % until it fits. Without a
-        view, half the tolerance each (they add up at most).
+        Without a view: the sagitta rule, half the tolerance each way. With
+        one, the outline error is measured (:meth:`outline_error`) for each
+        count of meridians from the least the equator's polygon allows,
+        taking the fewest parallels that fit (counting up from half that
+        count, as the error rises and falls with how the vertices meet the
+        outline); a count stops once it cannot beat the best total found.
         """
-        share = 0.6 if view is not None else 0.5
-        around = steps_for(self.radius * zoom, share * tolerance)
-        along = max(1, -(-around // 2) - 1)
-        while view is not None and self.outline_error(around, along, view) > tolerance:
-            around, along = int(np.ceil(around * 1.04)), int(np.ceil(along * 1.04))
-        return around, along
+        around = steps_for(self.radius * zoom, tolerance if view is not None else tolerance / 2)
+        if view is None:
+            return around, max(1, -(-around // 2) - 1)
+        # Measured on views from 30 to 70 degrees: the fewest parallels
+        # that fit are 1.05 to 3.7 times half the meridians' rule; start at 1.
+        least_along = max(1, around // 2 - 1)
+        best = None
+        m = around
+        while best is None or m * (least_along + 2) < best[0]:
+            for p in range(least_along, 4 * m):
+                if best is not None and m * (p + 2) >= best[0]:
+                    break
+                if self.outline_error(m, p, view, tolerance) <= tolerance:
+                    best = (m * (p + 2), m, p)
+                    break
+            m += 1
+        return best[1], best[2]
 
-    def outline_error(self, meridians: int, parallels: int, view) -> float:
+    def outline_error(self, meridians: int, parallels: int, view, within: float | None = None) -> float:
         """How far (px) the outline of this sphere's facets falls inside the true circle.
 
         The facets of a convex shape project onto the hull of their corners:
-        the error is the radius minus the hull's nearest approach to the centre.
+        the error is the radius minus the hull's nearest approach to the
+        centre. With ``within``, corners deeper than that inside the circle
+        are left out of the hull: the answer is exact when it is at most
+        ``within`` (the hull's corners all lie outside that depth) and
+        above ``within`` otherwise.
         """
         from .outline import hull
-        corners = replace(self, meridians=meridians, parallels=parallels, tolerance=None,
-                          shading_tolerance=None).corners().reshape(-1, 3)
+        cap = 90.0 / (parallels + 1) if self.cap is None else self.cap
+        profile = self._profile(parallels, cap)
+        angle = 2 * np.pi * np.arange(meridians) / meridians            # as revolve() turns it
+        rings = np.stack([np.cos(angle)[:, None] * profile[None, 1:-1, 0],
+                          np.sin(angle)[:, None] * profile[None, 1:-1, 0],
+                          np.broadcast_to(profile[None, 1:-1, 1], (meridians, parallels + 1))], axis=-1)
+        poles = np.array([[0.0, 0.0, profile[0, 1]], [0.0, 0.0, profile[-1, 1]]])
+        corners = place(np.concatenate([rings.reshape(-1, 3), poles]), self.center, self.rotate)
         flat = np.stack([corners @ view.right, -(corners @ view.up)], axis=1) * view.zoom
         centre = np.array([np.dot(self.center, view.right), -np.dot(self.center, view.up)]) * view.zoom
+        radius = self.radius * view.zoom
+        flat = flat - centre
+        if within is not None:
+            flat = flat[(flat * flat).sum(axis=1) >= (radius - within) ** 2 * (1 - 1e-9)]
+            if len(flat) < 3:
+                return np.inf
         unit = 1e-6 * max(1.0, float(np.abs(flat).max()))
-        loop = hull(np.rint((flat - centre) / unit).astype(np.int64)) * unit
+        loop = hull(np.rint(flat / unit).astype(np.int64)) * unit
+        if len(loop) < 3:
+            return np.inf
         start, edge = loop, np.roll(loop, -1, axis=0) - loop
         t = np.clip(-(start * edge).sum(axis=1) / np.maximum((edge * edge).sum(axis=1), 1e-300), 0, 1)
         nearest = np.linalg.norm(start + t[:, None] * edge, axis=1).min()
-        return float(self.radius * view.zoom - nearest)
+        if within is not None and not _encloses(loop):
+            return np.inf
+        return float(radius - nearest)
 
     @property
     def cap_degrees(self) -> float:
@@ -159,16 +192,19 @@ class Sphere(Shape):
     def extent(self) -> float:
         return self.radius
 
-    def corners(self) -> np.ndarray:
-        cap = np.deg2rad(self.cap_degrees)
+    def _profile(self, parallels: int, cap_degrees: float) -> np.ndarray:
+        """``[radius, z]`` from the south pole to the north pole: ``parallels + 3`` points."""
+        cap = np.deg2rad(cap_degrees)
         # seed: lambda from -pi/2 + l in NN steps dl = (pi - 2 l) / NN; phi in steps 2 pi / N
-        lat = np.linspace(-np.pi / 2 + cap, np.pi / 2 - cap, self.parallels + 1)
+        lat = np.linspace(-np.pi / 2 + cap, np.pi / 2 - cap, parallels + 1)
         profile = self.radius * np.column_stack([np.cos(lat), np.sin(lat)])
         # The poles close the profile: the seed's north fan of triangles
         # (the last point of a meridian, its east neighbour and the pole), and
         # the south fan the seed's listing leaves open.
-        profile = np.vstack([[0.0, -self.radius], profile, [0.0, self.radius]])
-        grid = revolve(profile, self.meridians)        # seed: k, (k+NN+1) % NNN, (k+NN+2) % NNN, k+1
+        return np.vstack([[0.0, -self.radius], profile, [0.0, self.radius]])
+
+    def corners(self) -> np.ndarray:
+        grid = revolve(self._profile(self.parallels, self.cap_degrees), self.meridians)        # seed: k, (k+NN+1) % NNN, (k+NN+2) % NNN, k+1
         quads = grid[:, 1:-1].reshape(-1, 4, 3)
         north = grid[:, -1]
         south = np.roll(grid[:, 0], 2, axis=1)         # start at the ring, as the north fan does
@@ -250,6 +286,13 @@ def _cells(span: float, curvature: float, tolerance: float) -> int:
         return 1
     longest = np.sqrt(8 * tolerance / curvature)
     return max(1, int(np.ceil(span / longest)))
+
+
+def _encloses(loop: np.ndarray) -> bool:
+    """Whether a convex loop holds the origin strictly inside."""
+    edge = np.roll(loop, -1, axis=0) - loop
+    cross = edge[:, 0] * -loop[:, 1] - edge[:, 1] * -loop[:, 0]
+    return bool(np.all(cross > 0) or np.all(cross < 0))
 
 
 def steps_for(radius_px: float, tolerance_px: float) -> int:

@@ -45,7 +45,7 @@ import pytest
 
 import svgfacets
 from svgfacets import Camera, Canvas, Ground, Light, Scene, SceneError
-from svgfacets.render import Stats, facets_and_normals, resolve_view
+from svgfacets.render import Stats, facets_and_normals, grid_scale, resolve_view
 from helpers import classify_raster, sphere_figure_classes
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -149,7 +149,7 @@ def shadow_only_area(text, scene):
     """Area (px^2) of the shadow path alone, rasterised by cairosvg (nonzero fill)."""
     match = re.search(r'<path clip-path="url\(#ground\)" d="([^"]*)"', text)
     assert match, "no shadow path"
-    w, h, s = scene.canvas.width, scene.canvas.height, 10 ** scene.canvas.precision
+    w, h, s = scene.canvas.width, scene.canvas.height, grid_scale(scene)
     alone = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
              f'viewBox="0 0 {w * s} {h * s}"><path d="{match.group(1)}" fill="#000000"/></svg>')
     return float(svgfacets.rasterize(alone)[..., 3].astype(float).sum() / 255.0)

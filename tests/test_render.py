@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import svgfacets
-from svgfacets.render import facets_and_normals, resolve_view, Stats
+from svgfacets.render import facets_and_normals, grid_scale, resolve_view, Stats
 from helpers import (classify_raster, loop_area, parse_path, point_segment_distance,
                      sphere_figure_classes)
 
@@ -78,7 +78,7 @@ def ellipse_outline(scene, view, samples=20000):
     t = np.linspace(0, 2 * np.pi, samples, endpoint=False)
     rim = np.asarray(sphere.center) + sphere.radius * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
     on_ground = rim - s * ((rim[:, 2] - ground.z) / s[2])[:, None]
-    return view.project(on_ground) * 10 ** scene.canvas.precision, center
+    return view.project(on_ground) * grid_scale(scene), center
 
 
 def test_shadow_area_and_outline_match_the_exact_ellipse():
@@ -86,7 +86,7 @@ def test_shadow_area_and_outline_match_the_exact_ellipse():
     view = view_of(scene)
     loops = shadow_loops(svgfacets.render(scene))
     assert len(loops) == 1
-    unit = 10 ** scene.canvas.precision
+    unit = grid_scale(scene)
     area = abs(loop_area(loops[0])) / unit ** 2
     s_z = scene.light.direction[2]
     # Exact: pi R^2 / |S_z| on the ground, shrunk on screen by sin(alpha).
@@ -111,7 +111,7 @@ def test_torus_shadow_keeps_its_hole():
     # and an inner one turning the other way; area pi ((R+r)^2 - (R-r)^2) = 4 pi R r.
     assert len(loops) == 2 and areas[0] * areas[1] < 0
     view = view_of(scene)
-    unit = 10 ** scene.canvas.precision
+    unit = grid_scale(scene)
     total = abs(sum(areas)) / unit ** 2
     exact = 4 * np.pi * 1.0 * 0.4 * view.zoom ** 2 * np.sin(np.deg2rad(45))
     assert abs(total - exact) / exact < 0.01      # 48 x 24 polygon tube: inscribed, ~0.3 % small

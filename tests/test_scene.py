@@ -69,7 +69,9 @@ def test_ground_defaults():
 
 def test_canvas_and_shape_defaults():
     canvas = Canvas()
-    assert (canvas.width, canvas.height, canvas.precision) == (800, 800, 1)
+    assert (canvas.width, canvas.height, canvas.precision) == (800, 800, None)
+    from svgfacets.render import grid_scale
+    assert grid_scale(svgfacets.Scene([], canvas=canvas)) == 10           # one decimal unless a tolerance asks
     sphere = Sphere()
     assert (sphere.radius, sphere.meridians, sphere.parallels) == (1.0, 150, 150)
     assert sphere.center == (0.0, 0.0, 0.0) and sphere.ramp == "red" and sphere.style == "shaded"

@@ -72,22 +72,61 @@ def _hull_error(view, meridians, parallels):
     return view.zoom - np.linalg.norm(a + t[:, None] * (b - a) - centre, axis=1).min()
 
 
-@pytest.mark.parametrize("size, tolerance", [(120, 0.5), (200, 1.0)])
-def test_sphere_counts_are_close_to_the_fewest_that_fit(size, tolerance):
-    scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=size, height=size))
-    chosen = resolve_tolerances(scene).shapes[0]
+@pytest.mark.parametrize("size, tolerance, alpha, azimuth", [
+    (120, 0.5, 45, -135), (200, 1.0, 45, -135), (160, 0.5, 70, 33), (140, 0.25, 20, 10)])
+def test_sphere_counts_are_within_a_quarter_of_the_fewest_that_fit(size, tolerance, alpha, azimuth):
+    """Against a brute-force search with the test's own hull: every count of
+    meridians the equator allows, each with the fewest parallels that fit.
+
+    What fits is what leaves room for the rounding of corners to the SVG's
+    grid (sqrt(2)/2 of its last decimal): the outline then stays within the
+    tolerance however the corners round.
+    """
+    scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=size, height=size),
+                            camera=svgfacets.Camera(alpha=alpha, azimuth=azimuth))
+    resolved = resolve_tolerances(scene)
+    chosen = resolved.shapes[0]
+    tolerance -= np.sqrt(2) / 2 * 10.0 ** -resolved.canvas.precision
     view = resolve_view(scene, facets_and_normals(scene, Stats())[0])
     assert _hull_error(view, chosen.meridians, chosen.parallels) <= tolerance
     fewest = None
-    for meridians in range(6, chosen.meridians + 1):
+    for meridians in range(6, 2 * chosen.meridians + 1):
         if view.zoom * (1 - np.cos(np.pi / meridians)) > tolerance:
             continue
-        for parallels in range(2, 2 * chosen.parallels + 2):
-            if _hull_error(view, meridians, parallels) <= tolerance:
-                facets = meridians * (parallels + 2)
-                fewest = facets if fewest is None else min(fewest, facets)
+        if fewest is not None and meridians * 3 >= fewest:
+            break
+        for parallels in range(1, 3 * chosen.parallels + 2):
+            facets = meridians * (parallels + 2)
+            if fewest is not None and facets >= fewest:
                 break
-    ratio = chosen.facet_count() / fewest
-    # The project's target is 1.25x; the sagitta rule with measured growth
-    # reaches 1.25 to 1.35 in a sweep of canvases and tolerances.
-    assert ratio <= 1.36
+            if _hull_error(view, meridians, parallels) <= tolerance:
+                fewest = facets
+                break
+    assert chosen.facet_count() <= 1.25 * fewest
+
+
+@pytest.mark.parametrize("tolerance, decimals", [(6.0, 0), (3.0, 1), (1.0, 1), (0.5, 1), (0.25, 2), (0.1, 2),
+                                                 (0.02, 3)])
+def test_coordinates_keep_the_decimals_the_tolerance_needs(tolerance, decimals):
+    """Rounding moves a corner by at most sqrt(2)/2 of the last decimal: it gets a
+    fifth of the tolerance, so the fewest decimals that fit it."""
+    scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=160, height=160))
+    resolved = resolve_tolerances(scene)
+    assert resolved.canvas.precision == decimals
+    assert np.sqrt(2) / 2 * 10.0 ** -decimals <= tolerance / 5
+    assert decimals == 0 or np.sqrt(2) / 2 * 10.0 ** -(decimals - 1) > tolerance / 5
+    # a precision the canvas sets is kept
+    fixed = scene.replace(canvas=svgfacets.Canvas(width=160, height=160, precision=2))
+    assert resolve_tolerances(fixed).canvas.precision == 2
+
+
+def test_a_loose_tolerance_writes_integers_and_still_meets_it():
+    canvas = svgfacets.Canvas(width=160, height=160, background=WHITE)
+    loose = svgfacets.Scene([svgfacets.sphere(tolerance=6.0)], canvas=canvas)
+    distance, _ = outline_distance(loose)
+    assert distance <= 6.0 + 1 / FACTOR
+    text = svgfacets.render(loose)
+    assert 'viewBox="0,0,160,160"' in text
+    tenths = svgfacets.render(loose.replace(canvas=svgfacets.Canvas(width=160, height=160, background=WHITE,
+                                                                       precision=1)))
+    assert len(text) < len(tenths)
