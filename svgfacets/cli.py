@@ -70,6 +70,21 @@ def parser() -> argparse.ArgumentParser:
     comp.add_argument("--background", metavar="COLOR",
                       help="the background colour (default: the most common border colour of each picture)")
     comp.add_argument("--debug", action="store_true", help="show tracebacks")
+    bench = commands.add_parser("bench", help="measure speed against error; write a Markdown report and a plot",
+                                description="Measure, in one run, render time (medians of interleaved "
+                                            "runs), bytes, facets and errors against the exact picture: a "
+                                            "tessellation sweep of a sphere and a torus, every gallery "
+                                            "scene, the dot-grid against the polygon shadow, the painter "
+                                            "against the exact order, and the coordinate precision. Writes "
+                                            "DIR/speed_vs_error.md and, with matplotlib ('.[bench]'), "
+                                            "DIR/speed_vs_error.png. About 2-3 minutes; --quick about 1.")
+    bench.add_argument("-o", "--output", default=".", metavar="DIR", help="output directory (default: .)")
+    bench.add_argument("--quick", action="store_true",
+                       help="levels 8 to 256, 3 timing runs, no 800 x 800 tori")
+    bench.add_argument("--levels", nargs="+", metavar="N",
+                       help="the sweep's levels, 4 to 1024 (default: 8 16 32 64 128 256 512)")
+    bench.add_argument("--runs", metavar="N", help="timed runs per measurement, 1 to 101 (default 5; 3 with --quick)")
+    bench.add_argument("--debug", action="store_true", help="show tracebacks")
     return top
 
 
@@ -85,6 +100,8 @@ def main(argv=None) -> int:
             return animate_command(args)
         if args.command == "compare":
             return compare_command(args)
+        if args.command == "bench":
+            return bench_command(args)
         return gallery_command(args)
     except (SceneError, OutputError) as error:
         if args.debug:
@@ -113,7 +130,7 @@ def render_command(args) -> int:
         sys.stdout.write(text)
     if args.verbose:
         print(f"svgfacets: {stats.facets} facets, {stats.dropped} zero-area dropped, "
-              f"{stats.culled} culled, {stats.drawn} drawn in {stats.paths} paths; "
+              f"{stats.culled} culled, {stats.hidden} hidden, {stats.drawn} drawn in {stats.paths} paths; "
               f"order: {stats.order}; {len(text.encode()):,} bytes of SVG; "
               f"{time.perf_counter() - started:.3f} s", file=sys.stderr)
     return 0
@@ -193,3 +210,18 @@ def compare_command(args) -> int:
             raise OutputError(f"{args.diff}: cannot be written ({error.strerror or error})") from None
     print(result.table())
     return 1 if args.tolerance is not None and not result.ok() else 0
+
+
+def bench_command(args) -> int:
+    """``svgfacets bench``: check the arguments, measure (progress on stderr), write the files."""
+    from . import bench
+
+    config = bench.config(args.quick, args.levels, args.runs)
+    folder = bench.check_folder(args.output)
+    report = bench.run(config)
+    written = bench.write(report, folder)
+    if report.png is None:
+        print("svgfacets bench: matplotlib is not installed: plot skipped (pip install '.[bench]')",
+              file=sys.stderr)
+    print(f"svgfacets bench: wrote {', '.join(map(str, written))} in {report.seconds:.0f} s", file=sys.stderr)
+    return 0

@@ -180,15 +180,15 @@ def test_verbose_prints_one_stats_line(tmp_path, small, capsys):
     lines = captured.err.splitlines()
     assert len(lines) == 1
     match = re.fullmatch(
-        r"svgfacets: (\d+) facets, (\d+) zero-area dropped, (\d+) culled, (\d+) drawn in (\d+) paths; "
-        r"order: (.+); ([\d,]+) bytes of SVG; \d+\.\d{3} s", lines[0])
+        r"svgfacets: (\d+) facets, (\d+) zero-area dropped, (\d+) culled, (\d+) hidden, (\d+) drawn in "
+        r"(\d+) paths; order: (.+); ([\d,]+) bytes of SVG; \d+\.\d{3} s", lines[0])
     assert match, lines[0]
-    facets, dropped, culled, drawn, paths = map(int, match.groups()[:5])
+    facets, dropped, culled, hidden, drawn, paths = map(int, match.groups()[:6])
     assert facets == 12 * (6 + 2)                   # quads plus two polar fans
-    assert dropped + culled + drawn == facets
+    assert dropped + culled + hidden + drawn == facets and hidden == 0     # one convex shape hides nothing
     assert 0 < drawn < facets and paths > 0
-    assert match.group(6) == "cull (one closed convex shape)"
-    assert int(match.group(7).replace(",", "")) == len(out.read_bytes())
+    assert match.group(7) == "cull (one closed convex shape)"
+    assert int(match.group(8).replace(",", "")) == len(out.read_bytes())
 
 
 # --------------------------------------------------------------------------
