@@ -409,8 +409,9 @@ def fine_hausdorff(scene, ref, result, classifier, fine, cache: dict) -> float:
 
 def tolerance_section(cfg: Config, progress) -> str:
     """Shapes given ``tolerance = t`` px: the counts and decimals chosen, the cost, the error met."""
-    makers = {"sphere figure": lambda t: sphere_scene(cfg.size).replace(shapes=(sphere(tolerance=t),)),
-              "torus": lambda t: torus_scene(cfg.size, 8).replace(shapes=(torus(tolerance=t),))}
+    auto = dataclasses.replace(sweep_canvas(cfg.size), precision=None)       # decimals from the tolerance
+    makers = {"sphere figure": lambda t: sphere_scene(cfg.size).replace(shapes=(sphere(tolerance=t),), canvas=auto),
+              "torus": lambda t: torus_scene(cfg.size, 8).replace(shapes=(torus(tolerance=t),), canvas=auto)}
     rows = []
     for name, make in makers.items():
         scenes = {t: make(t) for t in cfg.tolerances}
