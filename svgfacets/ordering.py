@@ -71,39 +71,95 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
         Overlaps thinner than this (screen units) are contacts, not overlaps:
         neighbours sharing an edge never count.
 
-    Candidates come from a sweep over x intervals, then y intervals; each
-    pair is settled by the separating-axis test on both facets' edge
-    normals: exact for convex facets, conservative otherwise. Returns
-    ``None`` when the sweep would examine more than :data:`PAIR_BUDGET`
-    candidates.
+    Candidates are the pairs whose bounding boxes overlap, found through a
+    uniform grid of cells about twice a typical facet's size (each facet
+    listed in every cell its box meets; a pair counted in the first cell the
+    two boxes share), or, where the boxes differ too much in size for the
+    grid, a sweep over x intervals. Each is settled by the separating-axis
+    test on both facets' edge normals: exact for convex facets, conservative
+    otherwise. Returns ``(a, b)`` with ``a < b``, sorted, or ``None`` when
+    more than :data:`PAIR_BUDGET` candidates would be examined.
     """
     n = len(screen)
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if n < 2:
         return empty
     points = screen.astype(np.float64)
-    low_x, high_x = points[..., 0].min(axis=1), points[..., 0].max(axis=1)
-    low_y, high_y = points[..., 1].min(axis=1), points[..., 1].max(axis=1)
-    order = np.argsort(low_x, kind="stable")
-    sorted_low = low_x[order]
+    low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
+    candidates = _grid_candidates(low, high, slack)
+    if candidates is None:
+        candidates = _sweep_candidates(low, high, slack)
+    if candidates is None:
+        return None
+    a, b = candidates
+    near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
+    a, b = a[near], b[near]
+    if len(a) == 0:
+        return empty
+    together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
+    a, b = a[together], b[together]
+    first, second = np.minimum(a, b), np.maximum(a, b)
+    order = np.lexsort((second, first))
+    return first[order], second[order]
+
+
+def _grid_candidates(low, high, slack):
+    """Pairs of boxes sharing a grid cell, each pair once; ``None`` if the grid would be too big."""
+    n = len(low)
+    extent = np.maximum(high - low, 0).max(axis=1)
+    cell = 2.0 * max(float(np.median(extent)), slack, 1e-300)
+    first, last = np.floor(low / cell), np.floor((high - slack) / cell)
+    if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
+        return None                             # a grid that large is no help
+    first = first.astype(np.int64)
+    last = np.maximum(last.astype(np.int64), first)
+    across = last - first + 1                                    # (n, 2) cells per axis
+    per_facet = across[:, 0] * across[:, 1]
+    records = int(per_facet.sum())
+    if records > 4 * PAIR_BUDGET:
+        return None
+    owner = np.repeat(np.arange(n), per_facet)
+    local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
+    cx = first[owner, 0] + local % across[owner, 0]
+    cy = first[owner, 1] + local // across[owner, 0]
+    # one integer key per cell, in sorted order
+    cx -= cx.min()
+    cy -= cy.min()
+    key = cy * (int(cx.max()) + 1) + cx
+    order = np.argsort(key, kind="stable")
+    key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    size = np.diff(np.r_[starts, records])
+    end = np.repeat(starts + size, size)                        # each record's group end
+    later = end - np.arange(records) - 1                        # records after it in its cell
+    total = int(later.sum())
+    if total > PAIR_BUDGET:
+        return None
+    i = np.repeat(np.arange(records), later)
+    j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
+    a, b = owner[i], owner[j]
+    # a pair meets in several cells: keep the first one its boxes share
+    shared_x = np.maximum(first[a, 0], first[b, 0]) - first[:, 0].min()
+    shared_y = np.maximum(first[a, 1], first[b, 1]) - first[:, 1].min()
+    once = (cx[i] == shared_x) & (cy[i] == shared_y)
+    return a[once], b[once]
+
+
+def _sweep_candidates(low, high, slack):
+    """Pairs of boxes overlapping in x (a sweep), ``None`` over the budget."""
+    n = len(low)
+    order = np.argsort(low[:, 0], kind="stable")
+    sorted_low = low[order, 0]
     # For each facet (in x order), the later facets whose x interval starts
     # before this one's ends.
-    reach = np.searchsorted(sorted_low, high_x[order] - slack, side="left")
+    reach = np.searchsorted(sorted_low, high[order, 0] - slack, side="left")
     counts = np.maximum(reach - np.arange(n) - 1, 0)
     total = int(counts.sum())
     if total > PAIR_BUDGET:
         return None
     first = np.repeat(np.arange(n), counts)
     second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))
-    a, b = order[first], order[second]
-    near = (low_y[a] < high_y[b] - slack) & (low_y[b] < high_y[a] - slack)
-    a, b = a[near], b[near]
-    if len(a) == 0:
-        return empty
-    together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
-    a, b = a[together], b[together]
-    swap = a > b
-    return np.where(swap, b, a), np.where(swap, a, b)
+    return order[first], order[second]
 
 
 def _separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:

@@ -148,3 +148,55 @@ def test_cull_agrees_with_the_seeds_dist_test_on_the_sphere(N, NN):
     # The straddling band is a thin ring: O(N + NN) facets out of N (NN + 2).
     assert straddles.sum() <= 4 * (N + NN + 2)
     assert abs(int(keep.sum()) - len(corners) / 2) <= straddles.sum()
+
+
+# --------------------------------------------------------------------------
+# Overlapping pairs: the grid of cells finds what all pairs would
+
+
+def _all_pairs(screen, slack):
+    """Every pair (i < j) checked directly: boxes, then the separating axes (O(n^2), small n)."""
+    from svgfacets.ordering import _separated
+    n = len(screen)
+    i, j = np.triu_indices(n, 1)
+    low, high = screen.min(axis=1), screen.max(axis=1)
+    near = np.all((low[i] < high[j] - slack) & (low[j] < high[i] - slack), axis=1)
+    i, j = i[near], j[near]
+    keep = ~_separated(screen[i], screen[j], slack) & ~_separated(screen[j], screen[i], slack)
+    return set(zip(i[keep].tolist(), j[keep].tolist()))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_overlap_pairs_equal_all_pairs_checked_directly(seed):
+    from svgfacets.ordering import overlap_pairs
+    rng = np.random.default_rng(seed)
+    n = 300
+    centre = rng.uniform(0, 200, (n, 1, 2))
+    # mostly small facets, a few long and a few huge ones, integer and float corners
+    size = np.where(rng.random((n, 1, 1)) < 0.9, rng.uniform(1, 8, (n, 1, 1)), rng.uniform(20, 150, (n, 1, 1)))
+    angle = rng.uniform(0, 2 * np.pi, (n, 1)) + np.array([0, 1.7, 3.1, 4.6])
+    quads = centre + size * np.stack([np.cos(angle), np.sin(angle) * rng.uniform(0.05, 1, (n, 1))], axis=-1)
+    if seed % 2:
+        quads = np.rint(quads * 10)
+    a, b = overlap_pairs(quads, slack=0.5)
+    got = list(zip(a.tolist(), b.tolist()))
+    assert len(got) == len(set(got)) and all(x < y for x, y in got)
+    assert set(got) == _all_pairs(quads, 0.5)
+
+
+def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget():
+    """131,072 facets of a 512 x 256 torus: the grid keeps its candidates few, so the
+    exact order runs where an x sweep alone went over the budget."""
+    import svgfacets
+    from svgfacets.ordering import overlap_pairs
+    from svgfacets.render import Stats, resolve_view, facets_and_normals
+    scene = svgfacets.Scene([svgfacets.torus(steps=[512, 256])], canvas=svgfacets.Canvas(width=400, height=400))
+    facets, normals = facets_and_normals(scene, Stats())
+    view = resolve_view(scene, facets)
+    front = normals @ view.eye > 0
+    screen = view.project(facets.corners[front]) * 10
+    assert len(screen) == 65536
+    pairs = overlap_pairs(screen)
+    assert pairs is not None            # (an x sweep alone examined more than 4,000,000)
+    from svgfacets.ordering import _sweep_candidates
+    assert _sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5) is None
