@@ -85,21 +85,24 @@ def _gallery(name):
     return next(p for p in gallery_scenes() if p.name == name)
 
 
-@pytest.mark.parametrize("name", ["18-torus-and-sphere.toml", "14-tori-chain.toml"])
-def test_every_reported_polygon_is_covered_by_later_ones(name):
+@pytest.mark.parametrize("name, factor", [("18-torus-and-sphere.toml", 8), ("14-tori-chain.toml", 8)])
+def test_every_reported_polygon_is_covered_by_later_ones(name, factor):
     scene = svgfacets.load_scene(_gallery(name))
     screen, _, _, _ = draw_list(scene)
     grid = np.rint(screen * 10)
     hidden = covered(grid, np.ones(len(grid), bool), unit=10)
     assert hidden.sum() > 0
     rng = np.random.default_rng(0)
+    low, high = grid.min(axis=1), grid.max(axis=1)
     for i in np.flatnonzero(hidden):
         points = _samples(grid[i], rng)
-        assert _inside_any(points, grid[i + 1:]).all(), f"polygon {i} shows"
-    # and the painter's buffer at 8 x 8 samples a pixel agrees: no sample is theirs
+        # every later polygon whose box meets this one's (the others cannot cover it)
+        later = i + 1 + np.flatnonzero(np.all((low[i + 1:] <= high[i]) & (high[i + 1:] >= low[i]), axis=1))
+        assert _inside_any(points, grid[later]).all(), f"polygon {i} shows"
+    # and a painter's buffer at 8 x 8 samples a pixel agrees: no sample is theirs
     n = len(grid)
     order = np.broadcast_to(-np.arange(n, dtype=float)[:, None], grid.shape[:2])
-    winner = zbuffer(grid / 10, order, scene.canvas.width, scene.canvas.height, factor=8)
+    winner = zbuffer(grid / 10, order, scene.canvas.width, scene.canvas.height, factor=factor)
     owners = np.bincount(winner[winner >= 0], minlength=n) > 0
     assert not (owners & hidden).any()
     # most facets owning no sample are proven hidden (the rest may show as slivers)

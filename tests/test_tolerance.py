@@ -106,17 +106,17 @@ def test_sphere_counts_are_within_a_quarter_of_the_fewest_that_fit(size, toleran
 
 
 @pytest.mark.parametrize("tolerance, decimals", [(6.0, 0), (3.0, 1), (1.0, 1), (0.5, 1), (0.25, 2), (0.1, 2),
-                                                 (0.02, 3)])
+                                                 (0.03, 3)])
 def test_coordinates_keep_the_decimals_the_tolerance_needs(tolerance, decimals):
     """Rounding moves a corner by at most sqrt(2)/2 of the last decimal: it gets a
     fifth of the tolerance, so the fewest decimals that fit it."""
-    scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=160, height=160))
+    scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=60, height=60))
     resolved = resolve_tolerances(scene)
     assert resolved.canvas.precision == decimals
     assert np.sqrt(2) / 2 * 10.0 ** -decimals <= tolerance / 5
     assert decimals == 0 or np.sqrt(2) / 2 * 10.0 ** -(decimals - 1) > tolerance / 5
     # a precision the canvas sets is kept
-    fixed = scene.replace(canvas=svgfacets.Canvas(width=160, height=160, precision=2))
+    fixed = scene.replace(canvas=svgfacets.Canvas(width=60, height=60, precision=2))
     assert resolve_tolerances(fixed).canvas.precision == 2
 
 
