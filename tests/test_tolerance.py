@@ -72,26 +72,25 @@ def _hull_error(view, meridians, parallels):
     return view.zoom - np.linalg.norm(a + t[:, None] * (b - a) - centre, axis=1).min()
 
 
-@pytest.mark.parametrize("size, tolerance, alpha, azimuth", [
-    (120, 0.5, 45, -135), (200, 1.0, 45, -135), (160, 0.5, 70, 33), (140, 0.25, 20, 10)])
-def test_sphere_counts_are_within_a_quarter_of_the_fewest_that_fit(size, tolerance, alpha, azimuth):
-    """Against a brute-force search with the test's own hull: every count of
-    meridians the equator allows, each with the fewest parallels that fit.
+def chosen_and_fewest(size, tolerance, alpha, azimuth):
+    """The sphere's chosen counts and a brute-force search with the test's own hull:
+    every count of meridians the equator allows, each with the fewest parallels
+    that fit. Returns ``(chosen sphere, fewest facets, view, budget)``.
 
     What fits is what leaves room for the rounding of corners to the SVG's
     grid (sqrt(2)/2 of its last decimal): the outline then stays within the
-    tolerance however the corners round.
+    tolerance however the corners round. (benchmarks/sphere_fewest.py runs
+    this over more views.)
     """
     scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=size, height=size),
                             camera=svgfacets.Camera(alpha=alpha, azimuth=azimuth))
     resolved = resolve_tolerances(scene)
     chosen = resolved.shapes[0]
-    tolerance -= np.sqrt(2) / 2 * 10.0 ** -resolved.canvas.precision
+    budget = tolerance - np.sqrt(2) / 2 * 10.0 ** -resolved.canvas.precision
     view = resolve_view(scene, facets_and_normals(scene, Stats())[0])
-    assert _hull_error(view, chosen.meridians, chosen.parallels) <= tolerance
     fewest = None
     for meridians in range(6, 2 * chosen.meridians + 1):
-        if view.zoom * (1 - np.cos(np.pi / meridians)) > tolerance:
+        if view.zoom * (1 - np.cos(np.pi / meridians)) > budget:
             continue
         if fewest is not None and meridians * 3 >= fewest:
             break
@@ -99,9 +98,17 @@ def test_sphere_counts_are_within_a_quarter_of_the_fewest_that_fit(size, toleran
             facets = meridians * (parallels + 2)
             if fewest is not None and facets >= fewest:
                 break
-            if _hull_error(view, meridians, parallels) <= tolerance:
+            if _hull_error(view, meridians, parallels) <= budget:
                 fewest = facets
                 break
+    return chosen, fewest, view, budget
+
+
+@pytest.mark.parametrize("size, tolerance, alpha, azimuth", [
+    (120, 0.5, 45, -135), (200, 1.0, 45, -135), (160, 0.5, 70, 33), (140, 0.25, 20, 10)])
+def test_sphere_counts_are_within_a_quarter_of_the_fewest_that_fit(size, tolerance, alpha, azimuth):
+    chosen, fewest, view, budget = chosen_and_fewest(size, tolerance, alpha, azimuth)
+    assert _hull_error(view, chosen.meridians, chosen.parallels) <= budget
     assert chosen.facet_count() <= 1.25 * fewest
 
 
