@@ -116,8 +116,8 @@ def _grid_candidates(low, high, slack):
     across = last - first + 1                                    # (n, 2) cells per axis
     per_facet = across[:, 0] * across[:, 1]
     records = int(per_facet.sum())
-    if records > 4 * PAIR_BUDGET:
-        return None
+    if records > PAIR_BUDGET:
+        return None                             # (the sweep then counts its own candidates)
     owner = np.repeat(np.arange(n), per_facet)
     local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
     cx = first[owner, 0] + local % across[owner, 0]

@@ -315,14 +315,15 @@ def drop_hidden(screen, free, ordered, wire, parents, pairs, cover, scale, stats
     the ordered polygons, then ``cover``: a polygon that all those drawn
     after it cover entirely (:func:`svgfacets.hidden.covered`) is left out.
     Wireframe polygons stay (their strokes reach beyond them). ``pairs``
-    are the overlapping facets that :func:`arrange` found (``None``: not
-    known). Returns ``(free, shown)``: the free facets kept and a mask
+    are the overlapping facets that :func:`arrange` found (``None``: too
+    many to look at, so only the cover is tried). Returns ``(free, shown)``: the free facets kept and a mask
     over ``ordered``.
     """
     shown = np.ones(len(ordered), dtype=bool)
-    if cover is None and len(ordered) < 2:
-        return free, shown
-    inner = None if pairs is None else _fragment_pairs(pairs, parents, len(screen))
+    if cover is None and (len(ordered) < 2 or pairs is None):
+        return free, shown              # nothing drawn later, or too many pairs to look at
+    none = (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    inner = none if pairs is None else _fragment_pairs(pairs, parents, len(screen))
     lists, candidates = [ordered], [~wire[parents]]
     if cover is not None:
         lists, candidates = [screen[free], *lists, cover], [~wire[free], *candidates, np.zeros(len(cover), bool)]
@@ -330,7 +331,7 @@ def drop_hidden(screen, free, ordered, wire, parents, pairs, cover, scale, stats
     polygons = np.concatenate([_pad_corners(p, width) for p in lists])
     candidates = np.concatenate(candidates)
     before = len(lists[0]) if cover is not None else 0
-    if cover is not None and inner is not None:
+    if cover is not None:
         # Free facets overlap no other facet; every polygon may lie under the cover.
         end = len(polygons) - len(cover)
         inner = (np.concatenate([inner[0] + before, np.repeat(np.arange(end), len(cover))]),

@@ -153,3 +153,16 @@ def test_removal_shrinks_the_file_and_changes_pixels_only_on_edges(monkeypatch):
     winner = zbuffer(screen, order, 200, 160, factor=4).reshape(160, 4, 200, 4)
     uniform = np.all(winner == winner[:, :1, :, :1], axis=(1, 3))
     assert not (differ & erode(uniform, 1)).any()
+
+
+def test_over_the_pair_budget_nothing_is_searched_but_the_ground_still_hides(monkeypatch):
+    """With too many pairs the exact order falls back to the painter's and no
+    polygon is tested against the others; what lies under the ground is."""
+    import svgfacets.ordering as ordering
+    monkeypatch.setattr(ordering, "PAIR_BUDGET", 10)
+    scene = svgfacets.load_scene(_gallery("17-sunk-sphere.toml")).replace(
+        canvas=svgfacets.Canvas(width=160, height=160), shapes=(svgfacets.torus(center=(0, 0, -1), steps=[24, 12]),))
+    stats = Stats()
+    svgfacets.render(scene, stats=stats)
+    assert "below the ground: painter (exact skipped" in stats.order
+    assert stats.hidden > 0                 # facets below the ground, under it
