@@ -41,7 +41,10 @@ def painter(depths: np.ndarray) -> np.ndarray:
 
 #: Candidate pairs examined at most by :func:`overlapping`; beyond that every
 #: facet is taken to overlap (the painter's order is then kept for all).
-PAIR_BUDGET = 4_000_000
+PAIR_BUDGET = 8_000_000
+#: Candidate pairs tested at a time (the separating-axis test needs about
+#: 300 bytes a pair).
+CHUNK = 250_000
 
 
 def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
@@ -91,23 +94,39 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
         candidates = _sweep_candidates(low, high, slack)
     if candidates is None:
         return None
-    a, b = candidates
-    near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
-    a, b = a[near], b[near]
-    if len(a) == 0:
+    kept_a, kept_b = [], []
+    for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
+        a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]
+        near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
+        a, b = a[near], b[near]
+        together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
+        kept_a.append(a[together])
+        kept_b.append(b[together])
+    if not kept_a:
         return empty
-    together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
-    a, b = a[together], b[together]
+    a, b = np.concatenate(kept_a), np.concatenate(kept_b)
     first, second = np.minimum(a, b), np.maximum(a, b)
     order = np.lexsort((second, first))
     return first[order], second[order]
 
 
 def _grid_candidates(low, high, slack):
-    """Pairs of boxes sharing a grid cell, each pair once; ``None`` if the grid would be too big."""
+    """Pairs of boxes sharing a grid cell, each pair once; ``None`` if no grid stays in the budget.
+
+    Cells of twice the median box size, or, where boxes crowd (facets seen
+    nearly edge-on), the same or half of it: the first within the budget.
+    """
+    extent = float(np.median(np.maximum(high - low, 0).max(axis=1)))
+    for size in (2.0, 1.0, 0.5):
+        found = _cell_pairs(low, high, slack, size * max(extent, slack, 1e-300))
+        if found is not None:
+            return found
+    return None
+
+
+def _cell_pairs(low, high, slack, cell):
+    """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget."""
     n = len(low)
-    extent = np.maximum(high - low, 0).max(axis=1)
-    cell = 2.0 * max(float(np.median(extent)), slack, 1e-300)
     first, last = np.floor(low / cell), np.floor((high - slack) / cell)
     if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
         return None                             # a grid that large is no help

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import clip_halfspace
+from . import ordering
 from .ordering import overlap_pairs
 
 #: Relative tolerance (times the scene's size) of every side-of-plane test.
@@ -92,7 +93,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     tolerance = RELATIVE_TOLERANCE * scale
     pairs = overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
     if pairs is None:
-        raise TooManyPairs("more than 4,000,000 candidate pairs of overlapping facets")
+        raise TooManyPairs(f"more than {ordering.PAIR_BUDGET:,} candidate pairs of overlapping facets")
     a, b = pairs
     # A facet seen edge-on projects to a segment: it hides nothing and has no
     # depth plane on screen, so it takes no part in the order.

@@ -197,6 +197,6 @@ def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget():
     screen = view.project(facets.corners[front]) * 10
     assert len(screen) == 65536
     pairs = overlap_pairs(screen)
-    assert pairs is not None            # (an x sweep alone examined more than 4,000,000)
+    assert pairs is not None            # (an x sweep alone would examine 18.8 million)
     from svgfacets.ordering import _sweep_candidates
     assert _sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5) is None
