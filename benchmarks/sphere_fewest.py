@@ -11,6 +11,7 @@ tolerance less the grid's rounding).
 from __future__ import annotations
 
 import importlib.util
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -19,6 +20,7 @@ CASES = [(120, 0.5, 45, -135), (200, 1.0, 45, -135), (160, 0.5, 70, 33), (140, 0
 
 
 def tests_module():
+    sys.path.insert(0, str(ROOT / "tests"))          # the tests' helpers
     spec = importlib.util.spec_from_file_location("test_tolerance", ROOT / "tests" / "test_tolerance.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -157,3 +157,11 @@ def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
     clipped, count = clip_halfspace(polygons, polygons[..., 2] - z, width=2 * polygons.shape[1])
     clipped[..., 2] = np.maximum(clipped[..., 2], z)        # no rounding below the plane
     return clipped, count >= 3
+
+
+def pad_corners(polygons: np.ndarray, width: int) -> np.ndarray:
+    """``(n, k, d)`` polygons as ``(n, width, d)``, repeating each one's last corner."""
+    if polygons.shape[1] == width:
+        return polygons
+    pad = np.repeat(polygons[:, -1:], width - polygons.shape[1], axis=1)
+    return np.concatenate([polygons, pad], axis=1)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import clip_halfspace
+from .geometry import clip_halfspace, pad_corners
 from .ordering import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
@@ -249,7 +249,7 @@ def _subtract(pieces, owner, occluders, speck):
         out_pieces.append(_compact(beyond[keep]))
         out_owner.append(owner[keep])
     width = max(p.shape[1] for p in out_pieces)
-    pieces = np.concatenate([_pad(p, width) for p in out_pieces])
+    pieces = np.concatenate([pad_corners(p, width) for p in out_pieces])
     return pieces, np.concatenate(out_owner)
 
 
@@ -266,10 +266,3 @@ def _compact(polygons: np.ndarray) -> np.ndarray:
     slots = np.arange(polygons.shape[1])[None, :] >= count[:, None]
     packed = np.where(slots[..., None], last, packed)
     return packed[:, :max(3, int(count.max()))]
-
-
-def _pad(polygons: np.ndarray, width: int) -> np.ndarray:
-    """Repeat each polygon's last corner up to ``width`` corners."""
-    if polygons.shape[1] == width:
-        return polygons
-    return np.concatenate([polygons, np.repeat(polygons[:, -1:], width - polygons.shape[1], axis=1)], axis=1)

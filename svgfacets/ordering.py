@@ -39,28 +39,12 @@ def painter(depths: np.ndarray) -> np.ndarray:
     return np.lexsort((np.arange(len(depths)), -depths))
 
 
-#: Candidate pairs examined at most by :func:`overlapping`; beyond that every
-#: facet is taken to overlap (the painter's order is then kept for all).
+#: Candidate pairs examined at most by :func:`overlap_pairs`; beyond that it
+#: gives up (the exact order then falls back to the painter's).
 PAIR_BUDGET = 8_000_000
 #: Candidate pairs tested at a time (the separating-axis test needs about
 #: 300 bytes a pair).
 CHUNK = 250_000
-
-
-def overlapping(screen: np.ndarray, slack: float = 0.5) -> np.ndarray:
-    """Facets whose projection overlaps another's interior, ``(n,) bool``.
-
-    A facet that overlaps nothing can be drawn at any time without changing
-    the picture, so an order is only needed for the others. ``None`` pairs
-    (over the budget) count every facet as overlapping.
-    """
-    hits = np.zeros(len(screen), dtype=bool)
-    pairs = overlap_pairs(screen, slack)
-    if pairs is None:
-        return np.ones(len(screen), dtype=bool)
-    hits[pairs[0]] = True
-    hits[pairs[1]] = True
-    return hits
 
 
 def overlap_pairs(screen: np.ndarray, slack: float = 0.5):

@@ -9,7 +9,7 @@ import numpy as np
 from . import outline, svg
 from .colors import css_color, hex_table
 from .facets import Facets, tessellate
-from .geometry import clip_above, unit_normals
+from .geometry import clip_above, pad_corners, unit_normals
 from .hidden import covered
 from .lighting import shade
 from .ordering import cull, overlap_pairs, painter
@@ -286,7 +286,7 @@ def facet_group(scene, facets, normals, indices, camera, tables, stats, cover=No
         lone = np.flatnonzero(free & wire)
         if len(lone):
             width = max(screen.shape[1], ordered.shape[1])
-            ordered = np.concatenate([_pad_corners(screen[lone], width), _pad_corners(ordered, width)])
+            ordered = np.concatenate([pad_corners(screen[lone], width), pad_corners(ordered, width)])
             parents = np.concatenate([lone, parents])
         drawn = free.copy()
         drawn[parents] = True
@@ -328,7 +328,7 @@ def drop_hidden(screen, free, ordered, wire, parents, pairs, cover, scale, stats
     if cover is not None:
         lists, candidates = [screen[free], *lists, cover], [~wire[free], *candidates, np.zeros(len(cover), bool)]
     width = max(p.shape[1] for p in lists)
-    polygons = np.concatenate([_pad_corners(p, width) for p in lists])
+    polygons = np.concatenate([pad_corners(p, width) for p in lists])
     candidates = np.concatenate(candidates)
     before = len(lists[0]) if cover is not None else 0
     if cover is not None:
@@ -419,20 +419,13 @@ def draw_list(scene: Scene):
     for facets, normals, indices in sides:
         free, sequence, parents, _, _ = arrange(scene, facets, normals, camera, grid_scale(scene))
         width = max(facets.corners.shape[1], sequence.shape[1])
-        polygons.append(np.concatenate([_pad_corners(facets.corners[free], width), _pad_corners(sequence, width)]))
+        polygons.append(np.concatenate([pad_corners(facets.corners[free], width), pad_corners(sequence, width)]))
         owners = np.concatenate([np.flatnonzero(free), parents])
         colors.append(ramps[facets.shape[owners], indices[owners]])
         shapes.append(facets.shape[owners])
     width = max(p.shape[1] for p in polygons)
-    polygons = np.concatenate([_pad_corners(p, width) for p in polygons])
+    polygons = np.concatenate([pad_corners(p, width) for p in polygons])
     return (camera.project(polygons), np.concatenate(colors), np.concatenate(shapes), camera.depth(polygons))
-
-
-def _pad_corners(corners: np.ndarray, width: int) -> np.ndarray:
-    if corners.shape[1] == width:
-        return corners
-    pad = np.repeat(corners[:, -1:], width - corners.shape[1], axis=1)
-    return np.concatenate([corners, pad], axis=1)
 
 
 def bands(screen, shape, indices, tables) -> list[Layer]:

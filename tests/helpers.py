@@ -234,3 +234,37 @@ def point_segment_distance(points, loop):
         nearest = a + t[..., None] * ab
         best[chunk] = np.min(np.linalg.norm(p - nearest, axis=-1), axis=1)
     return best
+
+
+# --------------------------------------------------------------------------
+# Small oracles written out in plain Python, shared by several test files.
+
+def monotone_chain(points):
+    """Andrew's monotone chain, in plain Python, collinear points dropped."""
+    pts = sorted(set(points))
+    if len(pts) < 3:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def seed_index(normal, light, eye):
+    """The seed's ramp index for one unit normal (unit light and eye), written out independently."""
+    cos = float(normal @ light)
+    index = np.trunc(round(25 + 180 * cos, 9))
+    r = 2 * cos * normal - light
+    if cos > 0 and r @ eye > 0.92 and index >= 20:
+        index = np.trunc(round(index + (r @ eye - 0.92) * 55 / 0.08, 9))
+    return int(min(max(20 if index < 20 else index, 0), 255))

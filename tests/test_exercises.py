@@ -10,22 +10,18 @@ import svgfacets
 from svgfacets import cli
 from svgfacets.animation import Animation, animate, frame_scenes
 from svgfacets.render import draw_list, facets_and_normals, resolve_view, Stats
+import helpers
 from helpers import loop_area, parse_path, wrong_pixels_against_zbuffer, zbuffer
 
 SVG = "{http://www.w3.org/2000/svg}"
 
 
 def seed_index(normal, light=(0, -1, 1), alpha=45.0, azimuth=225.0):
-    """The seed's ramp index for a unit normal, written out independently."""
+    """The seed's ramp index for a unit normal, written out independently (helpers.seed_index)."""
     s = np.asarray(light, float) / np.linalg.norm(light)
     a, z = np.deg2rad(alpha), np.deg2rad(azimuth)
     o = np.array([np.cos(a) * np.cos(z), np.cos(a) * np.sin(z), np.sin(a)])
-    cos = float(normal @ s)
-    index = np.trunc(round(25 + 180 * cos, 9))
-    r = 2 * cos * normal - s
-    if cos > 0 and r @ o > 0.92 and index >= 20:
-        index = np.trunc(round(index + (r @ o - 0.92) * 55 / 0.08, 9))
-    return int(min(max(20 if index < 20 else index, 0), 255))
+    return helpers.seed_index(normal, s, o)
 
 
 def red(index):

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from svgfacets import outline
 from svgfacets.outline import union
+from helpers import monotone_chain
 
 FEW = settings(max_examples=40, deadline=None)
 
@@ -212,26 +213,6 @@ def test_winding_equals_number_of_covering_polygons(triangles):
 
 # --------------------------------------------------------------------------
 # hull (the convex shortcut for one convex shape's silhouette)
-
-def monotone_chain(points):
-    """Andrew's monotone chain, in plain Python, collinear points dropped."""
-    pts = sorted(set(points))
-    if len(pts) < 3:
-        return pts
-
-    def cross(o, a, b):
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower, upper = [], []
-    for p in pts:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    for p in reversed(pts):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return lower[:-1] + upper[:-1]
 
 
 @pytest.mark.skipif(not hasattr(outline, "hull"), reason="outline.hull not present")

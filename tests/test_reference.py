@@ -30,7 +30,7 @@ import pytest
 import svgfacets
 from svgfacets.lighting import shade
 from svgfacets.reference import TOLERANCE, reference
-from helpers import pixel_rays, sphere_figure_classes
+from helpers import pixel_rays, seed_index, sphere_figure_classes
 
 
 def white(scene):
@@ -99,16 +99,6 @@ def test_sphere_ground_and_shadow_match_the_analytic_classes(name, scale):
         assert np.all(counts > 300 * scale ** 2)
     assert np.array_equal(ref.index >= 0, ref.shape >= 0)
     assert np.all(np.isinf(ref.depth[expected == 0]))
-
-
-def seed_index(normal, light, eye):
-    """The seed's ramp index for one unit normal, written out independently."""
-    cos = float(normal @ light)
-    index = np.trunc(round(25 + 180 * cos, 9))
-    r = 2 * cos * normal - light
-    if cos > 0 and r @ eye > 0.92 and index >= 20:
-        index = np.trunc(round(index + (r @ eye - 0.92) * 55 / 0.08, 9))
-    return int(min(max(20 if index < 20 else index, 0), 255))
 
 
 def test_sphere_index_is_the_seed_shading_of_the_analytic_normal():

@@ -12,6 +12,7 @@ import svgfacets
 from svgfacets.metrics import hausdorff
 from svgfacets.reference import reference
 from svgfacets.render import facets_and_normals, resolve_tolerances, resolve_view, Stats
+from helpers import monotone_chain
 
 FACTOR = 4
 WHITE = "#ffffff"
@@ -51,21 +52,7 @@ def test_a_coarser_tessellation_breaks_the_tolerance():
 def _hull_error(view, meridians, parallels):
     """The outline error of a UV sphere: radius minus the hull's nearest approach (own code)."""
     points = view.project(svgfacets.sphere(meridians=meridians, parallels=parallels).corners().reshape(-1, 3))
-    points = sorted(set(map(tuple, np.round(points, 9).tolist())))
-
-    def turn(o, a, b):
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower, upper = [], []
-    for p in points:
-        while len(lower) >= 2 and turn(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    for p in reversed(points):
-        while len(upper) >= 2 and turn(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    hull = np.array(lower[:-1] + upper[:-1])
+    hull = np.array(monotone_chain(map(tuple, np.round(points, 9).tolist())))
     centre = view.project(np.zeros(3))
     a, b = hull, np.roll(hull, -1, axis=0)
     t = np.clip(((centre - a) * (b - a)).sum(1) / ((b - a) ** 2).sum(1), 0, 1)
