@@ -7,18 +7,29 @@
 
 __version__ = "0.1.0"
 
-from .metrics import compare
-from .raster import rasterize
-from .render import render
-from .scene import Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
+from .frame import Frame, prepare
+from .render import Stats, render
+from .scene import Animation, Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
 from .shapes import (Box, Lampshade, Mesh, Pyramids, Revolution, Revolve, Sphere, Surface, Torus,
-                     box, lampshade, mesh, pyramids, revolution, revolve, revolved, sphere, surface,
-                     torus)
+                     box, lampshade, mesh, pyramids, revolution, revolve, sphere, surface, torus)
 from .validate import SceneError
 
+#: Measuring names kept at the top level, imported from svgfacets.measure on first use.
+_MEASURING = {"compare": "metrics", "rasterize": "raster", "reference": "reference"}
+
+
+def __getattr__(name):
+    if name in _MEASURING:
+        from importlib import import_module
+        module = import_module(f".measure.{_MEASURING[name]}", __name__)
+        return getattr(module, name)
+    raise AttributeError(f"module 'svgfacets' has no attribute {name!r}")
+
+
 __all__ = [
-    "Box", "Camera", "compare", "Canvas", "Ground", "Lampshade", "Mesh", "box", "mesh", "Light", "Pyramids", "Revolution", "Revolve",
-    "Scene", "SceneError", "Sphere", "Surface", "Torus", "lampshade", "load_scene", "pyramids",
-    "rasterize", "render", "revolution", "revolve", "revolved", "seed_scene", "sphere", "surface",
-    "torus",
+    "Animation", "Box", "Camera", "Canvas", "Frame", "Ground", "Lampshade", "Light", "Mesh",
+    "Pyramids", "Revolution", "Revolve", "Scene", "SceneError", "Sphere", "Stats", "Surface",
+    "Torus", "box", "compare", "lampshade", "load_scene", "mesh", "prepare", "pyramids",
+    "rasterize", "reference", "render", "revolution", "revolve", "seed_scene", "sphere",
+    "surface", "torus",
 ]

@@ -11,49 +11,17 @@ import os
 import re
 import sys
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
+from xml.sax.saxutils import escape
 
 import numpy as np
 
+from .render import render
+from .scene import Animation
 from .svg import number_text
-from .validate import SceneError, number
-
-
-@dataclass(frozen=True)
-class Animation:
-    """``frames`` pictures over ``duration`` seconds, looping or not.
-
-    ``vary`` maps a parameter name to ``[first, last]``: frame ``k`` of
-    ``n`` gives it ``first + (last - first) * k / (n - 1)``. Every shape
-    whose ``params`` has that name (surfaces, surfaces of revolution) takes
-    the value.
-    """
-
-    frames: int = 24
-    duration: float = 2.0
-    loop: bool = True
-    vary: dict = field(default_factory=dict)
-
-    def __post_init__(self):
-        object.__setattr__(self, "frames", number(self.frames, "frames", low=1, high=10_000, integer=True))
-        object.__setattr__(self, "duration", number(self.duration, "duration", low=0, low_open=True))
-        if not isinstance(self.loop, bool):
-            raise SceneError("loop", f"must be true or false, got {self.loop!r}")
-        if not isinstance(self.vary, dict):
-            raise SceneError("vary", "must be a table of name = [first, last]")
-        vary = {}
-        for name, span in self.vary.items():
-            if isinstance(span, (str, bytes)) or not hasattr(span, "__len__") or len(span) != 2:
-                raise SceneError(f"vary.{name}", f"must be [first, last], got {span!r}")
-            vary[name] = (number(span[0], f"vary.{name}[0]"), number(span[1], f"vary.{name}[1]"))
-        object.__setattr__(self, "vary", vary)
-
-    def values(self) -> list[dict]:
-        """The parameter values of each frame."""
-        steps = np.linspace(0.0, 1.0, self.frames) if self.frames > 1 else np.zeros(1)
-        return [{name: first + (last - first) * float(t) for name, (first, last) in self.vary.items()}
-                for t in steps]
+from .validate import SceneError
+from .writer import check_output, write_atomic, write_output
 
 
 def frame_scenes(scene, animation: Animation) -> list:
@@ -76,8 +44,6 @@ def frame_scenes(scene, animation: Animation) -> list:
 
 def render_frames(scenes, workers: int | None = None, progress=None) -> list[str]:
     """SVG text of each scene, rendered in parallel (in order)."""
-    from .render import render
-
     workers = workers or os.cpu_count() or 1
     texts = []
     if workers > 1 and len(scenes) > 1:
@@ -103,13 +69,12 @@ _ID = re.compile(r'\bid="([^"]+)"')
 _REF = re.compile(r'(url\(#|href="#)([^")]+)')
 _CLASS = re.compile(r'\bclass="([^"]+)"')
 _RULE = re.compile(r"\.(c[0-9-]+)\{")
+_OPENING = re.compile(r"<svg\b[^>]*>")
 
 
 def animated_svg(texts: list[str], animation: Animation, title: str = "svgfacets animation") -> str:
     """One SVG that plays the frames: SMIL switches each frame group's visibility."""
-    from xml.sax.saxutils import escape
-
-    opening = re.search(r"<svg\b[^>]*>", texts[0]).group(0)
+    opening = _OPENING.search(texts[0]).group(0)
     count = len(texts)
     repeat = 'repeatCount="indefinite"' if animation.loop else 'repeatCount="1" fill="freeze"'
     parts = ['<?xml version="1.0" encoding="utf-8"?>\n', opening,
@@ -128,7 +93,7 @@ def animated_svg(texts: list[str], animation: Animation, title: str = "svgfacets
 
 def _frame_body(text: str, k: int) -> tuple[str, str]:
     """A frame's SVG opening tag and its content, with ids made unique to frame k."""
-    opening = re.search(r"<svg\b[^>]*>", text).group(0)
+    opening = _OPENING.search(text).group(0)
     body = text[text.index(opening) + len(opening): text.rindex("</svg>")]
     body = re.sub(r"<title>.*?</title>|<desc>.*?</desc>", "", body, flags=re.S)
     body = _ID.sub(lambda m: f'id="f{k}-{m.group(1)}"', body)
@@ -140,10 +105,8 @@ def _frame_body(text: str, k: int) -> tuple[str, str]:
 
 def strip(texts: list[str], count: int = 6, columns: int = 3, title: str = "frames") -> str:
     """``count`` frames, evenly chosen, side by side in one static SVG."""
-    from xml.sax.saxutils import escape
-
     chosen = np.unique(np.linspace(0, len(texts) - 1, min(count, len(texts))).round().astype(int))
-    opening = re.search(r"<svg\b[^>]*>", texts[0]).group(0)
+    opening = _OPENING.search(texts[0]).group(0)
     width = int(re.search(r'\bwidth="(\d+)"', opening).group(1))
     height = int(re.search(r'\bheight="(\d+)"', opening).group(1))
     view = [float(v) for v in re.split(r"[ ,]+", re.search(r'viewBox="([^"]+)"', opening).group(1))]
@@ -193,8 +156,6 @@ def animate(scene, path=None, frames_dir=None, *, workers: int | None = None, pr
     """Render ``scene.animation``: the animated SVG text, written to ``path``
     and/or as numbered frames in ``frames_dir`` if given (``frames_out``, a
     list, receives each frame's SVG text)."""
-    from .writer import check_output, write_atomic, write_output
-
     animation = scene.animation or Animation(frames=1)
     if path is not None:
         check_output(path)

@@ -11,20 +11,11 @@ from pathlib import Path
 
 from . import __version__
 from .render import Stats, render
-from .scene import load_scene, seed_scene
+from .scene import gallery_scenes, load_scene, seed_scene
 from .validate import SceneError
 from .writer import OutputError, check_output, write_output
 
 MAX_SCALE = 32.0
-
-
-def gallery_scenes() -> list[Path]:
-    """The gallery's TOML scenes: installed with the package, or the checkout's gallery/."""
-    for folder in (Path(__file__).parent / "gallery", Path(__file__).parent.parent / "gallery"):
-        scenes = sorted(folder.glob("*.toml"))
-        if scenes:
-            return scenes
-    return []
 
 
 def parser() -> argparse.ArgumentParser:
@@ -181,7 +172,7 @@ def gallery_command(args) -> int:
 
 
 def compare_command(args) -> int:
-    from . import metrics
+    from .measure import metrics
 
     if args.tolerance is not None and not (math.isfinite(args.tolerance) and args.tolerance >= 0):
         raise OutputError(f"--tolerance: must be a number >= 0, got {args.tolerance}")
@@ -214,7 +205,7 @@ def compare_command(args) -> int:
 
 def bench_command(args) -> int:
     """``svgfacets bench``: check the arguments, measure (progress on stderr), write the files."""
-    from . import bench
+    from .measure import bench
 
     config = bench.config(args.quick, args.levels, args.runs)
     folder = bench.check_folder(args.output)

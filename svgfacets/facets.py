@@ -2,53 +2,89 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
+
+from .geometry import RELATIVE_TOLERANCE, unit_normals
+from .validate import SceneError
 
 
 @dataclass(frozen=True)
 class Facets:
-    """A batch of planar facets.
+    """A batch of planar facets and what each one carries.
 
     Attributes
     ----------
-    corners : (n, 4, 3) float64
+    corners : (n, k, 3) float64
         Counter-clockwise seen from outside; a triangle repeats a corner.
     shape : (n,) int64
         Index of the shape each facet came from (into ``Scene.shapes``).
+    normal : (n, 3) float64
+        Unit normals; for a two-sided facet, turned towards the eye once
+        the frame is prepared (:func:`svgfacets.frame.prepare`).
+    index : (n,) int64
+        Ramp index (0..255) from the lighting; 0 until shaded.
+    two_sided : (n,) bool
+        Facets of open shapes, seen (and shaded) from either side.
+
+    Every array is sliced together by :meth:`take` and joined by
+    :meth:`concat`, so nothing drifts out of step.
     """
 
     corners: np.ndarray
     shape: np.ndarray
+    normal: np.ndarray
+    index: np.ndarray
+    two_sided: np.ndarray
 
     def __len__(self) -> int:
         return len(self.corners)
 
     def take(self, index) -> "Facets":
         """The facets selected by a mask or an index array, in that order."""
-        return Facets(self.corners[index], self.shape[index])
+        return Facets(*(getattr(self, f.name)[index] for f in fields(self)))
+
+    def replace(self, **changes) -> "Facets":
+        return replace(self, **changes)
 
     @staticmethod
     def concat(parts) -> "Facets":
         parts = list(parts)
         if not parts:
-            return Facets(np.zeros((0, 4, 3)), np.zeros(0, np.int64))
+            return empty()
         if len(parts) == 1:
             return parts[0]
-        return Facets(np.concatenate([p.corners for p in parts]),
-                      np.concatenate([p.shape for p in parts]))
+        return Facets(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Facets)))
 
 
-def tessellate(shapes) -> Facets:
-    """All shapes' facets in one batch, tagged with their shape index."""
-    from .validate import SceneError
+def empty(corners: int = 4) -> Facets:
+    return Facets(np.zeros((0, corners, 3)), np.zeros(0, np.int64), np.zeros((0, 3)),
+                  np.zeros(0, np.int64), np.zeros(0, bool))
 
-    parts = []
-    for index, shape in enumerate(shapes):
+
+def tessellate(shapes, size: float) -> tuple[Facets, int]:
+    """All shapes' facets in one batch, less those of zero area (no normal).
+
+    ``size`` is the scene's size: a facet of area below
+    ``(RELATIVE_TOLERANCE * size) ** 2`` counts as zero. Returns the facets
+    (normals as made, ramp index 0) and how many were dropped.
+    """
+    corners, owners = [], []
+    for number, shape in enumerate(shapes):
         try:
-            corners = np.asarray(shape.corners(), dtype=np.float64)
+            made = np.asarray(shape.corners(), dtype=np.float64)
         except SceneError as error:           # e.g. an expression that gives NaN
-            raise error.within(f"shape[{index}]") from None
-        parts.append(Facets(corners, np.full(len(corners), index, dtype=np.int64)))
-    return Facets.concat(parts)
+            raise error.within(f"shape[{number}]") from None
+        corners.append(made)
+        owners.append(np.full(len(made), number, dtype=np.int64))
+    if not corners:
+        return empty(), 0
+    corners = np.concatenate(corners) if len(corners) > 1 else corners[0]
+    owner = np.concatenate(owners)
+    normals, areas = unit_normals(corners)
+    closed = np.array([s.closed for s in shapes], dtype=bool)
+    keep = areas > (RELATIVE_TOLERANCE * size) ** 2
+    facets = Facets(corners, owner, normals, np.zeros(len(corners), np.int64), ~closed[owner])
+    dropped = int((~keep).sum())
+    return (facets if dropped == 0 else facets.take(keep)), dropped

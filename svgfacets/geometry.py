@@ -10,6 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
+#: The one relative tolerance: side-of-plane tests, zero areas and depth
+#: comparisons use ``RELATIVE_TOLERANCE * size`` with ``size`` the scene's
+#: (:attr:`svgfacets.frame.Frame.tolerance`), so a scene scaled by 1e-6 or
+#: 1e6 is treated the same way.
+RELATIVE_TOLERANCE = 1e-9
+
 
 def newell(corners: np.ndarray) -> np.ndarray:
     """Area vectors of planar polygons by Newell's method.
@@ -160,8 +166,69 @@ def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def pad_corners(polygons: np.ndarray, width: int) -> np.ndarray:
-    """``(n, k, d)`` polygons as ``(n, width, d)``, repeating each one's last corner."""
-    if polygons.shape[1] == width:
+    """``(n, k, d)`` polygons as ``(n, width, d)``, repeating each one's last corner.
+
+    Works on one polygon ``(k, d)`` too.
+    """
+    axis = polygons.ndim - 2
+    if polygons.shape[axis] == width:
         return polygons
-    pad = np.repeat(polygons[:, -1:], width - polygons.shape[1], axis=1)
-    return np.concatenate([polygons, pad], axis=1)
+    pad = np.repeat(np.take(polygons, [-1], axis=axis), width - polygons.shape[axis], axis=axis)
+    return np.concatenate([polygons, pad], axis=axis)
+
+
+def stack_padded(polygons) -> np.ndarray:
+    """A list of polygons of any corner counts ``(k_i, d)`` as one ``(n, K, d)`` array."""
+    width = max(len(p) for p in polygons)
+    return np.stack([pad_corners(np.asarray(p), width) for p in polygons])
+
+
+def signed_area2(polygons: np.ndarray) -> np.ndarray:
+    """Twice the signed (shoelace) area of each screen polygon, ``(..., k, 2) -> (...)``.
+
+    Exact on integer input (the SVG grid); positive for counter-clockwise
+    corners in a y-up frame. A repeated corner adds nothing.
+    """
+    x, y = polygons[..., 0], polygons[..., 1]
+    return (x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y).sum(axis=-1)
+
+
+def inward_halfplanes(polygons: np.ndarray):
+    """Each convex polygon's edges as half-planes holding it: ``normal . p + offset >= 0``.
+
+    Parameters
+    ----------
+    polygons : (q, k, 2) float
+        Convex, either winding; repeated corners allowed.
+
+    Returns
+    -------
+    normals : (q, k, 2) float, not normalised (length = the edge's)
+    offsets : (q, k) float
+    proper : (q, k) bool, False for a zero-length edge (no constraint)
+    """
+    edge = np.roll(polygons, -1, axis=1) - polygons
+    sign = np.sign(signed_area2(polygons))[:, None, None]
+    normal = sign * np.stack([-edge[..., 1], edge[..., 0]], axis=-1)
+    offset = -(normal * polygons).sum(axis=-1)
+    return normal, offset, np.any(edge != 0, axis=-1)
+
+
+def depth_planes(screen: np.ndarray, depths: np.ndarray) -> np.ndarray:
+    """``(n, 3)`` coefficients ``a, b, c`` with ``depth = a u + b v + c`` on each facet.
+
+    Least squares over the corners ``screen (n, k, 2)`` with ``depths (n, k)``:
+    exact for a planar facet under the parallel projection, and a repeated
+    corner does no harm.
+    """
+    u, v = screen[..., 0], screen[..., 1]
+    design = np.stack([u, v, np.ones_like(u)], axis=-1)
+    normal = np.einsum("nki,nkj->nij", design, design)
+    right = np.einsum("nki,nk->ni", design, depths)
+    try:
+        return np.linalg.solve(normal + 1e-300 * np.eye(3), right[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        # A degenerate facet (its corners on one screen line, or a sliver
+        # whose sums lose their digits): the least-squares plane of every
+        # facet, through the pseudo-inverse, which always exists.
+        return np.einsum("nij,nj->ni", np.linalg.pinv(normal), right)

@@ -5,7 +5,7 @@ changes nothing but the file's size (and, through antialiasing, the
 conflation seams of its coverers' edges: without it the picture is closer to
 the exact one). :func:`covered` finds them, in whole arrays:
 
-1. candidate pairs are the overlapping ones (:func:`svgfacets.ordering.overlap_pairs`);
+1. candidate pairs are the overlapping ones (:func:`svgfacets.pairs.overlap_pairs`);
    the later polygon of a pair is an *occluder* of the earlier one;
 2. a polygon is a candidate only if it is convex and each of its corners
    lies in some convex occluder (a necessary condition, cheap);
@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import clip_halfspace, pad_corners
-from .ordering import overlap_pairs
+from .geometry import clip_halfspace, inward_halfplanes, pad_corners, signed_area2
+from .pairs import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
 SPECK = 1e-6
@@ -35,6 +35,66 @@ MAX_PIECES = 64
 #: Rounds before which each piece's centroid is tested against the
 #: occluders still to come: one seen proves its polygon visible at once.
 CHECKS = (0, 1, 2, 4, 8, 16, 32)
+
+
+def drop_hidden(batch, screen, ordered, wire, cover, units):
+    """The facets and ordered polygons of a batch still seen once the later ones are drawn.
+
+    Parameters
+    ----------
+    batch : svgfacets.ordering.Batch
+    screen, ordered : (n, k, 2), (m, K, 2) int
+        The batch's facets and its ordered polygons in SVG units.
+    wire : (n,) bool
+        Wireframe facets: they stay (their strokes reach beyond them).
+    cover : (1, k, 2) int or None
+        A polygon drawn after the batch (the ground, for the batch beyond it).
+    units : int
+        SVG units per px.
+
+    The batch is drawn as its free facets (which overlap no other), then
+    the ordered polygons, then ``cover``: a polygon that all those drawn
+    after it cover entirely (:func:`covered`) is left out. Returns
+    ``(free, shown, hidden)``: the free facets kept, a mask over ``ordered``
+    and how many polygons were left out.
+    """
+    free, parents, pairs = batch.free, batch.parents, batch.pairs
+    shown = np.ones(len(ordered), dtype=bool)
+    if cover is None and (len(ordered) < 2 or pairs is None):
+        return free, shown, 0           # nothing drawn later, or too many pairs to look at
+    none = (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    inner = none if pairs is None else _fragment_pairs(pairs, parents, len(screen))
+    lists, candidates = [ordered], [~wire[parents]]
+    if cover is not None:
+        lists, candidates = [screen[free], *lists, cover], [~wire[free], *candidates, np.zeros(len(cover), bool)]
+    width = max(p.shape[1] for p in lists)
+    polygons = np.concatenate([pad_corners(p, width) for p in lists])
+    candidates = np.concatenate(candidates)
+    before = len(lists[0]) if cover is not None else 0
+    if cover is not None:
+        # Free facets overlap no other facet; every polygon may lie under the cover.
+        end = len(polygons) - len(cover)
+        inner = (np.concatenate([inner[0] + before, np.repeat(np.arange(end), len(cover))]),
+                 np.concatenate([inner[1] + before, np.tile(np.arange(end, len(polygons)), end)]))
+    hidden = covered(polygons, candidates, unit=units, pairs=inner)
+    if cover is not None:
+        free = free.copy()
+        free[np.flatnonzero(free)[hidden[:before]]] = False
+    return free, ~hidden[before:before + len(ordered)], int(hidden.sum())
+
+
+def _fragment_pairs(pairs, parents, n):
+    """Pairs of facets -> pairs of the ordered polygons (fragments) they became, ``a < b``."""
+    a, b = pairs
+    order = np.argsort(parents, kind="stable")
+    counts = np.bincount(parents, minlength=n)
+    start = np.cumsum(counts) - counts
+    combos = counts[a] * counts[b]
+    row = np.repeat(np.arange(len(a)), combos)
+    local = np.arange(int(combos.sum())) - np.repeat(np.cumsum(combos) - combos, combos)
+    first = order[start[a][row] + local // counts[b][row]]
+    second = order[start[b][row] + local % counts[b][row]]
+    return np.minimum(first, second), np.maximum(first, second)
 
 
 def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pairs=None) -> np.ndarray:
@@ -109,7 +169,7 @@ def _convex(polygons: np.ndarray) -> np.ndarray:
     dot = (edges * after).sum(axis=-1)
     total = np.where(nonzero, np.arctan2(cross, dot), 0.0).sum(axis=1)
     one_way = ~(np.any(cross > 0, axis=1) & np.any(cross < 0, axis=1))
-    return one_way & (np.abs(np.abs(total) - 2 * np.pi) < 1e-6) & (_area(polygons) != 0)
+    return one_way & (np.abs(np.abs(total) - 2 * np.pi) < 1e-6) & (signed_area2(polygons) != 0)
 
 
 def _hulls(polygons: np.ndarray) -> np.ndarray:
@@ -140,25 +200,9 @@ def _hulls(polygons: np.ndarray) -> np.ndarray:
     return hull
 
 
-def _area(polygons: np.ndarray) -> np.ndarray:
-    """Signed (shoelace) area of each polygon."""
-    x, y = polygons[..., 0], polygons[..., 1]
-    return 0.5 * (x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1)
-
-
-def _inward(occluders: np.ndarray):
-    """Each occluder's edges as inward half-planes: normals (q, k, 2), offsets (q, k), proper (q, k)."""
-    start = occluders
-    edge = np.roll(occluders, -1, axis=1) - start
-    sign = np.sign(_area(occluders))[:, None, None]
-    normal = sign * np.stack([-edge[..., 1], edge[..., 0]], axis=-1)
-    offset = -(normal * start).sum(axis=-1)
-    return normal, offset, np.any(edge != 0, axis=-1)
-
-
 def _inside(points: np.ndarray, occluders: np.ndarray) -> np.ndarray:
     """``(q, p) bool``: each row's points lie in its convex occluder (closed, to rounding)."""
-    normal, offset, proper = _inward(occluders)
+    normal, offset, proper = inward_halfplanes(occluders)
     values = np.einsum("qed,qcd->qec", normal, points) + offset[..., None]
     scale = np.linalg.norm(normal, axis=-1)[..., None]
     return np.all((values >= -1e-9 * scale) | ~proper[..., None], axis=1)
@@ -228,7 +272,7 @@ def _subtract(pieces, owner, occluders, speck):
     every edge is the part the occluder covers, dropped. Both sides of an
     edge are clipped in one call.
     """
-    normal, offset, proper = _inward(occluders)
+    normal, offset, proper = inward_halfplanes(occluders)
     values = np.einsum("qed,qcd->qec", normal, pieces) + offset[..., None]     # (q, edges, corners)
     rounding = 1e-9 * np.linalg.norm(normal, axis=-1)[..., None]
     # A piece wholly beyond one edge is untouched; wholly within all, gone.
@@ -245,7 +289,7 @@ def _subtract(pieces, owner, occluders, speck):
         both, _ = clip_halfspace(np.concatenate([remaining, remaining]), np.concatenate([-values, values]),
                                  width=2 * remaining.shape[1])
         beyond, remaining = both[:q], _compact(both[q:])
-        keep = proper[:, e] & (np.abs(_area(beyond)) > speck)
+        keep = proper[:, e] & (np.abs(0.5 * signed_area2(beyond)) > speck)
         out_pieces.append(_compact(beyond[keep]))
         out_owner.append(owner[keep])
     width = max(p.shape[1] for p in out_pieces)

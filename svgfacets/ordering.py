@@ -1,8 +1,17 @@
-"""Visibility: back-face culling and the painter's order, as index arrays."""
+"""The drawing order: back-face culling, the ground plane's split, the painter's
+sort and the dispatch to the exact order, as index arrays and batches."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+from .facets import Facets
+from .geometry import clip_above
+from .pairs import overlap_pairs
+from .validate import SceneError
+from .visibility import TooManyPairs, exact_order
 
 
 def facing(normals: np.ndarray, eye: np.ndarray) -> np.ndarray:
@@ -39,140 +48,131 @@ def painter(depths: np.ndarray) -> np.ndarray:
     return np.lexsort((np.arange(len(depths)), -depths))
 
 
-#: Candidate pairs examined at most by :func:`overlap_pairs`; beyond that it
-#: gives up (the exact order then falls back to the painter's).
-PAIR_BUDGET = 8_000_000
-#: Candidate pairs tested at a time (the separating-axis test needs about
-#: 300 bytes a pair).
-CHUNK = 250_000
+# --------------------------------------------------------------------------
+# The order of a frame's facets, by the scene's method
 
 
-def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
-    """Pairs of facets whose projections overlap, ``(a, b)`` index arrays.
+@dataclass(frozen=True)
+class Batch:
+    """The visible facets of one side of the ground plane, and their order.
 
-    Parameters
+    Attributes
     ----------
-    screen : (n, k, 2) float or int
-        Projected facets (convex, or taken by their convex hull).
-    slack : float
-        Overlaps thinner than this (screen units) are contacts, not overlaps:
-        neighbours sharing an edge never count.
-
-    Candidates are the pairs whose bounding boxes overlap, found through a
-    uniform grid of cells about twice a typical facet's size (each facet
-    listed in every cell its box meets; a pair counted in the first cell the
-    two boxes share), or, where the boxes differ too much in size for the
-    grid, a sweep over x intervals. Each is settled by the separating-axis
-    test on both facets' edge normals: exact for convex facets, conservative
-    otherwise. Returns ``(a, b)`` with ``a < b``, sorted, or ``None`` when
-    more than :data:`PAIR_BUDGET` candidates would be examined.
+    facets : Facets
+        The batch's facets (parts of facets, where the ground's plane cut them).
+    free : (n,) bool
+        Facets that overlap no other: drawn in any order (as colour bands).
+    polygons : (m, K, 3) float
+        The others, or their fragments, back to front.
+    parents : (m,) int
+        The facet of each polygon.
+    pairs : (a, b) int arrays, or None
+        The overlapping facets found (``a < b``); ``None`` when not known.
+    method : str
+        How the batch was ordered (for ``<desc>`` and ``-v``).
     """
-    n = len(screen)
-    empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
-    if n < 2:
-        return empty
-    points = screen.astype(np.float64)
-    low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
-    candidates = _grid_candidates(low, high, slack)
-    if candidates is None:
-        candidates = _sweep_candidates(low, high, slack)
-    if candidates is None:
-        return None
-    kept_a, kept_b = [], []
-    for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
-        a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]
-        near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
-        a, b = a[near], b[near]
-        together = ~_separated(points[a], points[b], slack) & ~_separated(points[b], points[a], slack)
-        kept_a.append(a[together])
-        kept_b.append(b[together])
-    if not kept_a:
-        return empty
-    a, b = np.concatenate(kept_a), np.concatenate(kept_b)
-    first, second = np.minimum(a, b), np.maximum(a, b)
-    order = np.lexsort((second, first))
-    return first[order], second[order]
+
+    facets: Facets
+    free: np.ndarray
+    polygons: np.ndarray
+    parents: np.ndarray
+    pairs: tuple | None
+    method: str
 
 
-def _grid_candidates(low, high, slack):
-    """Pairs of boxes sharing a grid cell, each pair once; ``None`` if no grid stays in the budget.
+@dataclass(frozen=True)
+class Arrangement:
+    """A frame's visible facets in batches, far side of the ground first."""
 
-    Cells of twice the median box size, or, where boxes crowd (facets seen
-    nearly edge-on), the same or half of it: the first within the budget.
+    batches: list
+    ground_slot: int        # how many batches are drawn before the ground
+    culled: int             # facets turned away from the eye
+    eye_above: bool         # the eye looks down on the ground's plane
+
+    @property
+    def method(self) -> str:
+        """The batches' methods, each side named when the ground splits them."""
+        if len(self.batches) < 2:
+            return self.batches[0].method if self.batches else ""
+        names = ("below the ground", "above the ground")
+        names = names if self.eye_above else names[::-1]
+        return " | ".join(f"{name}: {batch.method}" for name, batch in zip(names, self.batches))
+
+
+def arrange(frame) -> Arrangement:
+    """Cull, split at the ground's plane, and order each side (:func:`order`)."""
+    facets = frame.facets
+    visible = cull(facets.normal, frame.view.eye, ~facets.two_sided)
+    sides, slot = ground_sides(frame, facets.take(visible))
+    return Arrangement([order(frame, side) for side in sides], slot, int((~visible).sum()),
+                       bool(frame.view.eye[2] >= 0))
+
+
+def ground_sides(frame, facets: Facets) -> tuple[list, int]:
+    """The facets on each side of the ground plane, far side first, and the ground's slot.
+
+    The ground's plane is the root of a BSP tree: whatever lies beyond it
+    (seen from the eye) is drawn before the ground and its shadow, the rest
+    after. Facets crossing the plane are cut in two.
     """
-    extent = float(np.median(np.maximum(high - low, 0).max(axis=1)))
-    for size in (2.0, 1.0, 0.5):
-        found = _cell_pairs(low, high, slack, size * max(extent, slack, 1e-300))
-        if found is not None:
-            return found
-    return None
+    scene = frame.scene
+    if scene.ground is None or len(facets) == 0 or scene.order == "painter":
+        # The painter's algorithm as the seed draws it: the ground first
+        # (socle()), then the sorted facets, whatever lies below the ground.
+        return [facets], 0
+    z = scene.ground.z
+    heights = facets.corners[..., 2]
+    above_eye = frame.view.eye[2] >= 0
+    if above_eye and heights.min() >= z:
+        return [facets], 0                          # everything stands on the ground
+    if not above_eye and heights.max() <= z:
+        return [facets], 1                          # everything hangs below it
+    up, down = _side(facets, z, +1), _side(facets, z, -1)
+    return ([down, up], 1) if above_eye else ([up, down], 1)
 
 
-def _cell_pairs(low, high, slack, cell):
-    """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget."""
-    n = len(low)
-    first, last = np.floor(low / cell), np.floor((high - slack) / cell)
-    if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
-        return None                             # a grid that large is no help
-    first = first.astype(np.int64)
-    last = np.maximum(last.astype(np.int64), first)
-    across = last - first + 1                                    # (n, 2) cells per axis
-    per_facet = across[:, 0] * across[:, 1]
-    records = int(per_facet.sum())
-    if records > PAIR_BUDGET:
-        return None                             # (the sweep then counts its own candidates)
-    owner = np.repeat(np.arange(n), per_facet)
-    local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
-    cx = first[owner, 0] + local % across[owner, 0]
-    cy = first[owner, 1] + local // across[owner, 0]
-    # one integer key per cell, in sorted order
-    cx -= cx.min()
-    cy -= cy.min()
-    key = cy * (int(cx.max()) + 1) + cx
-    order = np.argsort(key, kind="stable")
-    key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
-    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    size = np.diff(np.r_[starts, records])
-    end = np.repeat(starts + size, size)                        # each record's group end
-    later = end - np.arange(records) - 1                        # records after it in its cell
-    total = int(later.sum())
-    if total > PAIR_BUDGET:
-        return None
-    i = np.repeat(np.arange(records), later)
-    j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
-    a, b = owner[i], owner[j]
-    # a pair meets in several cells: keep the first one its boxes share
-    shared_x = np.maximum(first[a, 0], first[b, 0]) - first[:, 0].min()
-    shared_y = np.maximum(first[a, 1], first[b, 1]) - first[:, 1].min()
-    once = (cx[i] == shared_x) & (cy[i] == shared_y)
-    return a[once], b[once]
+def _side(facets: Facets, z: float, sign: int) -> Facets:
+    """The parts of the facets above (sign +1) or below (-1) the plane z."""
+    flip = np.array([1.0, 1.0, sign])
+    cut, kept = clip_above(facets.corners * flip, sign * z)
+    return facets.take(kept).replace(corners=cut[kept] * flip)
 
 
-def _sweep_candidates(low, high, slack):
-    """Pairs of boxes overlapping in x (a sweep), ``None`` over the budget."""
-    n = len(low)
-    order = np.argsort(low[:, 0], kind="stable")
-    sorted_low = low[order, 0]
-    # For each facet (in x order), the later facets whose x interval starts
-    # before this one's ends.
-    reach = np.searchsorted(sorted_low, high[order, 0] - slack, side="left")
-    counts = np.maximum(reach - np.arange(n) - 1, 0)
-    total = int(counts.sum())
-    if total > PAIR_BUDGET:
-        return None
-    first = np.repeat(np.arange(n), counts)
-    second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))
-    return order[first], order[second]
+def order(frame, facets: Facets) -> Batch:
+    """Which facets need an order, and that order, by the scene's method.
 
-
-def _separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:
-    """Pairs split by an edge normal of ``first``: (m,) bool."""
-    edges = np.roll(first, -1, axis=1) - first                   # (m, k, 2)
-    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
-    length = np.linalg.norm(normals, axis=-1)
-    usable = length > 0
-    normals = normals / np.where(usable, length, 1.0)[..., None]
-    own = np.einsum("mkd,mjd->mkj", normals, first)               # (m, edges, corners)
-    other = np.einsum("mkd,mjd->mkj", normals, second)
-    apart = (own.max(axis=2) <= other.min(axis=2) + slack) | (other.max(axis=2) <= own.min(axis=2) + slack)
-    return np.any(apart & usable, axis=1)
+    * one closed convex shape (``auto``): culling alone, nothing to order;
+    * ``painter``: the seed's sort on each facet's mean depth;
+    * ``given``: the order the shapes made the facets in;
+    * ``auto`` otherwise, and ``exact``: :func:`svgfacets.visibility.exact_order`,
+      proven for every overlapping pair, splitting only facets in cycles.
+    """
+    scene, view = frame.scene, frame.view
+    n = len(facets)
+    nothing = (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    if n == 0:
+        return Batch(facets, np.zeros(0, bool), facets.corners, np.zeros(0, np.int64), nothing, "")
+    if scene.order == "auto" and frame.convex:
+        return Batch(facets, np.ones(n, bool), facets.corners[:0], np.zeros(0, np.int64), nothing,
+                     "cull (one closed convex shape)")
+    if scene.order in ("painter", "given"):
+        sequence = painter(view.depth(facets.corners).mean(axis=1)) if scene.order == "painter" else np.arange(n)
+        pairs = overlap_pairs(frame.to_units(facets.corners))
+        free = np.zeros(n, dtype=bool) if pairs is None else ~np.isin(np.arange(n), np.concatenate(pairs))
+        kept = sequence[~free[sequence]]
+        name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
+        return Batch(facets, free, facets.corners[kept], kept, pairs,
+                     f"{name}; {int((~free).sum())} of {n} facets overlap others")
+    try:
+        ordered = exact_order(facets.corners, view.project(facets.corners), facets.normal, view.eye,
+                              view.depth, frame.size)
+    except TooManyPairs as error:
+        if scene.order == "exact":
+            raise SceneError("order", f"'exact' would examine {error}; use order = 'painter' or 'auto'") from None
+        sequence = painter(view.depth(facets.corners).mean(axis=1))
+        return Batch(facets, np.zeros(n, bool), facets.corners[sequence], sequence, None,
+                     f"painter (exact skipped: {error})")
+    drawn = int(ordered.free.sum()) + len(ordered.parents)
+    return Batch(facets, ordered.free, ordered.polygons, ordered.parents, ordered.overlaps,
+                 f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "
+                 f"{ordered.cyclic} in cycles, {ordered.split} split; {drawn} polygons ordered")

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .geometry import signed_area2
+
 
 def orient(polygons: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Make every polygon wind positively; report the twice-signed areas.
@@ -30,8 +32,7 @@ def orient(polygons: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     polygons : (m, k, 2) int64, reversed where their area was negative
     area2 : (m,) int64, twice the absolute area
     """
-    x, y = polygons[..., 0], polygons[..., 1]
-    area2 = (x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1)
+    area2 = signed_area2(polygons)
     flipped = np.where((area2 < 0)[:, None, None], polygons[:, ::-1], polygons)
     return flipped, np.abs(area2)
 
@@ -247,8 +248,7 @@ def inset(loop: np.ndarray, distance: float) -> np.ndarray:
     loop = np.asarray(loop, dtype=float)
     if len(loop) < 3:
         return loop[:0]
-    x, y = loop[:, 0], loop[:, 1]
-    turn = np.sign(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    turn = np.sign(signed_area2(loop))
     edge = np.roll(loop, -1, axis=0) - loop
     length = np.linalg.norm(edge, axis=1)
     keep = length > 0
@@ -262,7 +262,6 @@ def inset(loop: np.ndarray, distance: float) -> np.ndarray:
     points = np.stack([(c * b[:, 1] - e * a[:, 1]) / safe, (a[:, 0] * e - b[:, 0] * c) / safe], axis=1)
     points = np.where((np.abs(det) > 1e-12)[:, None], points, loop + distance * a)
     # Too thin: the moved edges cross over; nothing is left.
-    x, y = points[:, 0], points[:, 1]
-    if np.sign(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)) != turn:
+    if np.sign(signed_area2(points)) != turn:
         return points[:0]
     return points

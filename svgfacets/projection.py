@@ -78,3 +78,14 @@ def view(alpha: float, azimuth: float, zoom, origin, points: np.ndarray,
             middle = (low + high) / 2
             origin = (width / 2 - zoom * middle[0], height / 2 - zoom * middle[1])
     return View(eye, right, up, float(zoom), (float(origin[0]), float(origin[1])))
+
+
+def fit_view(scene, corners: np.ndarray) -> View:
+    """The scene's camera, fitted to ``corners (n, k, 3)`` and the ground
+    unless ``zoom``/``origin`` are given."""
+    points = [corners.reshape(-1, 3)]
+    if scene.ground is not None:
+        points.append(scene.ground.polygon())
+    c, canvas = scene.camera, scene.canvas
+    return view(c.alpha, c.azimuth, c.zoom, c.origin, np.concatenate(points),
+                canvas.width, canvas.height, canvas.margin)

@@ -9,12 +9,14 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass, field, fields, replace
+from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
 from . import colors
 from .shapes import KINDS, Shape, Sphere, make
-from .validate import SceneError, check_budget, choice, number, text, unknown_keys, vector
+from .validate import SceneError, boolean, check_budget, choice, number, text, unknown_keys, vector
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
@@ -140,13 +142,47 @@ class Ground:
         _set(self, "corners", tuple(vector(c, f"corners[{i}]", 2) for i, c in enumerate(self.corners)))
         colors.parse_color(self.color, "color")
         colors.parse_color(self.shadow_color, "shadow_color")
-        if not isinstance(self.shadow, bool):
-            raise SceneError("shadow", f"must be true or false, got {self.shadow!r}")
+        boolean(self.shadow, "shadow")
 
     def polygon(self) -> np.ndarray:
         """``(k, 3)`` corners in 3D."""
         xy = np.asarray(self.corners, dtype=float)
         return np.column_stack([xy, np.full(len(xy), self.z)])
+
+
+@dataclass(frozen=True)
+class Animation:
+    """``frames`` pictures over ``duration`` seconds, looping or not.
+
+    ``vary`` maps a parameter name to ``[first, last]``: frame ``k`` of
+    ``n`` gives it ``first + (last - first) * k / (n - 1)``. Every shape
+    whose ``params`` has that name (surfaces, surfaces of revolution) takes
+    the value.
+    """
+
+    frames: int = 24
+    duration: float = 2.0
+    loop: bool = True
+    vary: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        _set(self, "frames", number(self.frames, "frames", low=1, high=10_000, integer=True))
+        _set(self, "duration", number(self.duration, "duration", low=0, low_open=True))
+        boolean(self.loop, "loop")
+        if not isinstance(self.vary, dict):
+            raise SceneError("vary", "must be a table of name = [first, last]")
+        vary = {}
+        for name, span in self.vary.items():
+            if isinstance(span, (str, bytes)) or not hasattr(span, "__len__") or len(span) != 2:
+                raise SceneError(f"vary.{name}", f"must be [first, last], got {span!r}")
+            vary[name] = (number(span[0], f"vary.{name}[0]"), number(span[1], f"vary.{name}[1]"))
+        _set(self, "vary", vary)
+
+    def values(self) -> list[dict]:
+        """The parameter values of each frame."""
+        steps = np.linspace(0.0, 1.0, self.frames) if self.frames > 1 else np.zeros(1)
+        return [{name: first + (last - first) * float(t) for name, (first, last) in self.vary.items()}
+                for t in steps]
 
 
 @dataclass(frozen=True)
@@ -180,7 +216,6 @@ class Scene:
         if self.ground is not None and not isinstance(self.ground, Ground):
             raise SceneError("ground", "must be a Ground or None")
         choice(self.order, "order", ORDERS)
-        from .animation import Animation
         if self.animation is not None and not isinstance(self.animation, Animation):
             raise SceneError("animation", "must be an Animation or None")
 
@@ -199,6 +234,20 @@ def seed_scene() -> Scene:
         ground=Ground(),
         canvas=Canvas(title="svgfacets: the seed's sphere, ground and cast shadow"),
     )
+
+
+def gallery_scenes() -> list[Path]:
+    """The gallery's TOML scenes, in order: installed with the package
+    (``svgfacets.gallery``), or a checkout's ``gallery/`` folder."""
+    try:
+        folder = resources.files("svgfacets.gallery")
+        scenes = sorted((Path(str(p)) for p in folder.iterdir() if p.name.endswith(".toml")),
+                        key=lambda p: p.name)
+    except (ModuleNotFoundError, FileNotFoundError, NotADirectoryError):
+        scenes = []
+    if not scenes:                      # a checkout on sys.path without an install
+        scenes = sorted((Path(__file__).parent.parent / "gallery").glob("*.toml"))
+    return scenes
 
 
 TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground}
@@ -257,7 +306,6 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
         if "order" in data:
             parts["order"] = data["order"]
         if "animation" in data:
-            from .animation import Animation
             table = data["animation"]
             if not isinstance(table, dict):
                 raise SceneError("animation", "must be a table")

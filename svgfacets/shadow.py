@@ -16,7 +16,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import clip_above
+from . import outline
+from .colors import css_color
+from .geometry import clip_above, pad_corners
+from .frame import snap
+from .svg import Layer, path_data
 
 #: A light closer to the horizon than this (|S_z|) casts no shadow on the
 #: ground: the shadow would be unbounded.
@@ -52,11 +56,63 @@ def cast_shadow(corners: np.ndarray, normals: np.ndarray, two_sided: np.ndarray,
         # Only facets reaching below the ground need clipping; the rest keep
         # their corners (padded by repeating the last one).
         cut, kept = clip_above(polygons[below], ground_z)
-        whole = polygons[~below]
-        pad = np.repeat(whole[:, -1:], cut.shape[1] - whole.shape[1], axis=1)
-        polygons = np.concatenate([np.concatenate([whole, pad], axis=1), cut[kept]])
+        polygons = np.concatenate([pad_corners(polygons[~below], cut.shape[1]), cut[kept]])
     height = polygons[..., 2:3] - ground_z
     return polygons - height * (s / s[2])
+
+
+def shadow_layer(frame) -> Layer | None:
+    """The cast shadow as one nonzero path (the union of the lit facets' shadows)."""
+    ground = frame.scene.ground
+    if ground is None or not ground.shadow:
+        return None
+    facets = frame.facets
+    polygons = cast_shadow(facets.corners, facets.normal, facets.two_sided, frame.scene.light.direction, ground.z)
+    if len(polygons) == 0:
+        return None
+    flat = frame.view.project(polygons)
+    if flat.shape[1] == 4:
+        flat = untwist(flat)
+    screen = snap(flat, frame.units)
+    if frame.convex:
+        # The shadow of a convex body is convex: the hull of its corners' shadows.
+        loop = outline.hull(screen.reshape(-1, 2))
+        d = path_data(loop, np.array([0, len(loop)]))
+    else:
+        d = path_data(*outline.union(screen)[:2])
+    return Layer(d, css_color(ground.shadow_color))
+
+
+def untwist(quads: np.ndarray) -> np.ndarray:
+    """Quads whose opposite edges cross (bow-ties, e.g. a self-intersecting
+    torus's facets at its axis) become their two triangles.
+
+    A nonzero fill would count a bow-tie's two lobes with opposite signs;
+    as triangles, each is oriented on its own. ``(m, 4, 2)`` in and out.
+    """
+    a, b, c, d = (quads[:, i] for i in range(4))
+
+    def crossing(p, q, r, t):
+        """Where segment pq crosses segment rt strictly inside both, and whether."""
+        e, f, g = q - p, t - r, r - p
+        den = e[:, 0] * f[:, 1] - e[:, 1] * f[:, 0]
+        safe = np.where(den != 0, den, 1.0)
+        s = (g[:, 0] * f[:, 1] - g[:, 1] * f[:, 0]) / safe
+        u = (g[:, 0] * e[:, 1] - g[:, 1] * e[:, 0]) / safe
+        hit = (den != 0) & (s > 0) & (s < 1) & (u > 0) & (u < 1)
+        return p + s[:, None] * e, hit
+
+    point_ab, ab_cd = crossing(a, b, c, d)
+    point_bc, bc_da = crossing(b, c, d, a)
+    if not (ab_cd.any() or bc_da.any()):
+        return quads
+    pieces = [quads[~(ab_cd | bc_da)]]
+    for hit, point, lobes in ((ab_cd, point_ab, ((1, 2), (3, 0))), (bc_da, point_bc, ((2, 3), (0, 1)))):
+        if hit.any():
+            for i, j in lobes:
+                triangle = np.stack([point[hit], quads[hit, i], quads[hit, j], quads[hit, j]], axis=1)
+                pieces.append(triangle)
+    return np.concatenate(pieces)
 
 
 def dot_grid(direction, center, radius: float, ground_z: float, step: float = 0.01,

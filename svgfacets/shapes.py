@@ -16,7 +16,7 @@ import numpy as np
 
 from . import colors
 from .geometry import place
-from .validate import MAX_MAGNITUDE, SceneError, check_budget, choice, number, unknown_keys, vector
+from .validate import MAX_MAGNITUDE, SceneError, boolean, check_budget, choice, number, unknown_keys, vector
 
 STYLES = ("shaded", "wireframe")
 
@@ -35,11 +35,11 @@ class Shape:
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
 
-    def for_zoom(self, zoom: float, light, view=None) -> "Shape":
+    def for_zoom(self, zoom: float, light) -> "Shape":
         """The shape with step counts chosen for ``tolerance`` at ``zoom`` px per unit.
 
-        ``view`` (the camera) lets a shape measure its outline where it can.
-        Shapes without a tolerance rule return themselves.
+        Shapes without a tolerance rule return themselves
+        (:mod:`svgfacets.tolerance` calls this for every shape).
         """
         return self
 
@@ -107,92 +107,25 @@ class Sphere(Shape):
     def facet_count(self) -> int:
         return self.meridians * (self.parallels + 2)
 
-    def for_zoom(self, zoom, light, view=None):
+    def for_zoom(self, zoom, light, counts=None):
+        """``counts``: ``(meridians, parallels)`` measured to fit the tolerance
+        (:func:`svgfacets.tolerance.sphere_counts`); without them, the
+        sagitta rule, half the tolerance each way."""
         if self.tolerance is None and self.shading_tolerance is None:
             return self
         around, along = 3, 1
         if self.tolerance:
-            around, along = self._fewest(zoom, self.tolerance, view)
+            if counts is None:
+                around = steps_for(self.radius * zoom, self.tolerance / 2)
+                counts = around, max(1, -(-around // 2) - 1)
+            around, along = counts
         if self.shading_tolerance is not None:
             angle = self.shading_tolerance / max(light.diffuse, 1e-9)     # |d index / d angle| <= diffuse
             around = max(around, int(np.ceil(2 * np.pi / angle)))
             along = max(along, int(np.ceil(np.pi / angle)) - 1)
         return replace(self, meridians=around, parallels=along, tolerance=None, shading_tolerance=None)
 
-    def _fewest(self, zoom, tolerance, view):
-        """The fewest facets whose outline stays within ``tolerance`` px.
-
-        Without a view: the sagitta rule, half the tolerance each way. With
-        one, the outline error is measured (:meth:`outline_error`) for each
-        count of meridians from the least the equator's polygon allows,
-        taking the fewest parallels that fit (counting up from half that
-        count, as the error rises and falls with how the vertices meet the
-        outline); a count stops once it cannot beat the best total found.
-        """
-        around = steps_for(self.radius * zoom, tolerance if view is not None else tolerance / 2)
-        if view is None:
-            return around, max(1, -(-around // 2) - 1)
-        # Measured on views from 30 to 70 degrees: the fewest parallels
-        # that fit are 1.05 to 3.7 times half the meridians' rule; start at 1.
-        least_along = max(1, around // 2 - 1)
-        best = None
-        m = around
-        while best is None or m * (least_along + 2) < best[0]:
-            for p in range(least_along, 4 * m):
-                if best is not None and m * (p + 2) >= best[0]:
-                    break
-                if self.outline_error(m, p, view, tolerance) <= tolerance:
-                    best = (m * (p + 2), m, p)
-                    break
-            m += 1
-        return best[1], best[2]
-
-    def outline_error(self, meridians: int, parallels: int, view, within: float | None = None) -> float:
-        """How far (px) the outline of this sphere's facets falls inside the true circle.
-
-        The facets of a convex shape project onto the hull of their corners:
-        the error is the radius minus the hull's nearest approach to the
-        centre. With ``within``, corners deeper than that inside the circle
-        are left out of the hull: the answer is exact when it is at most
-        ``within`` (the hull's corners all lie outside that depth) and
-        above ``within`` otherwise.
-        """
-        from .outline import hull
-        cap = 90.0 / (parallels + 1) if self.cap is None else self.cap
-        profile = self._profile(parallels, cap)
-        angle = 2 * np.pi * np.arange(meridians) / meridians            # as revolve() turns it
-        rings = np.stack([np.cos(angle)[:, None] * profile[None, 1:-1, 0],
-                          np.sin(angle)[:, None] * profile[None, 1:-1, 0],
-                          np.broadcast_to(profile[None, 1:-1, 1], (meridians, parallels + 1))], axis=-1)
-        poles = np.array([[0.0, 0.0, profile[0, 1]], [0.0, 0.0, profile[-1, 1]]])
-        corners = place(np.concatenate([rings.reshape(-1, 3), poles]), self.center, self.rotate)
-        flat = np.stack([corners @ view.right, -(corners @ view.up)], axis=1) * view.zoom
-        centre = np.array([np.dot(self.center, view.right), -np.dot(self.center, view.up)]) * view.zoom
-        radius = self.radius * view.zoom
-        flat = flat - centre
-        if within is not None:
-            flat = flat[(flat * flat).sum(axis=1) >= (radius - within) ** 2 * (1 - 1e-9)]
-            if len(flat) < 3:
-                return np.inf
-        unit = 1e-6 * max(1.0, float(np.abs(flat).max()))
-        loop = hull(np.rint(flat / unit).astype(np.int64)) * unit
-        if len(loop) < 3:
-            return np.inf
-        start, edge = loop, np.roll(loop, -1, axis=0) - loop
-        t = np.clip(-(start * edge).sum(axis=1) / np.maximum((edge * edge).sum(axis=1), 1e-300), 0, 1)
-        nearest = np.linalg.norm(start + t[:, None] * edge, axis=1).min()
-        if within is not None and not _encloses(loop):
-            return np.inf
-        return float(radius - nearest)
-
-    @property
-    def cap_degrees(self) -> float:
-        return 90.0 / (self.parallels + 1) if self.cap is None else self.cap
-
-    def extent(self) -> float:
-        return self.radius
-
-    def _profile(self, parallels: int, cap_degrees: float) -> np.ndarray:
+    def profile(self, parallels: int, cap_degrees: float) -> np.ndarray:
         """``[radius, z]`` from the south pole to the north pole: ``parallels + 3`` points."""
         cap = np.deg2rad(cap_degrees)
         # seed: lambda from -pi/2 + l in NN steps dl = (pi - 2 l) / NN; phi in steps 2 pi / N
@@ -203,8 +136,15 @@ class Sphere(Shape):
         # the south fan the seed's listing leaves open.
         return np.vstack([[0.0, -self.radius], profile, [0.0, self.radius]])
 
+    @property
+    def cap_degrees(self) -> float:
+        return 90.0 / (self.parallels + 1) if self.cap is None else self.cap
+
+    def extent(self) -> float:
+        return self.radius
+
     def corners(self) -> np.ndarray:
-        grid = revolve(self._profile(self.parallels, self.cap_degrees), self.meridians)        # seed: k, (k+NN+1) % NNN, (k+NN+2) % NNN, k+1
+        grid = turn(self.profile(self.parallels, self.cap_degrees), self.meridians)        # seed: k, (k+NN+1) % NNN, (k+NN+2) % NNN, k+1
         quads = grid[:, 1:-1].reshape(-1, 4, 3)
         north = grid[:, -1]
         south = np.roll(grid[:, 0], 2, axis=1)         # start at the ring, as the north fan does
@@ -239,7 +179,7 @@ class Torus(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
 
-    def for_zoom(self, zoom, light, view=None):
+    def for_zoom(self, zoom, light):
         if self.tolerance is None and self.shading_tolerance is None:
             return self
         around, tube = 3, 3
@@ -288,13 +228,6 @@ def _cells(span: float, curvature: float, tolerance: float) -> int:
     return max(1, int(np.ceil(span / longest)))
 
 
-def _encloses(loop: np.ndarray) -> bool:
-    """Whether a convex loop holds the origin strictly inside."""
-    edge = np.roll(loop, -1, axis=0) - loop
-    cross = edge[:, 0] * -loop[:, 1] - edge[:, 1] * -loop[:, 0]
-    return bool(np.all(cross > 0) or np.all(cross < 0))
-
-
 def steps_for(radius_px: float, tolerance_px: float) -> int:
     """The fewest chords around a circle of ``radius_px`` whose sagitta
     ``radius (1 - cos(pi / n))`` stays within ``tolerance_px`` (at least 3)."""
@@ -303,7 +236,7 @@ def steps_for(radius_px: float, tolerance_px: float) -> int:
     return max(3, int(np.ceil(np.pi / np.arccos(1.0 - tolerance_px / radius_px) - 1e-9)))
 
 
-def revolve(profile, steps: int) -> np.ndarray:
+def turn(profile, steps: int) -> np.ndarray:
     """Turn a profile about the z axis into a grid of quads.
 
     Parameters
@@ -375,7 +308,7 @@ class Revolve(Shape):
         return float(np.abs(np.asarray(self.profile)).max())
 
     def corners(self) -> np.ndarray:
-        return place(revolve(self.profile, self.steps).reshape(-1, 4, 3), self.center, self.rotate)
+        return place(turn(self.profile, self.steps).reshape(-1, 4, 3), self.center, self.rotate)
 
 
 @dataclass(frozen=True)
@@ -410,14 +343,13 @@ class Lampshade(Shape):
         if steps[0] < 3:
             raise SceneError("steps", f"must have at least 3 slices around the axis, got {steps[0]}")
         self._set("steps", steps)
-        if not isinstance(self.lid, bool):
-            raise SceneError("lid", f"must be true or false, got {self.lid!r}")
+        boolean(self.lid, "lid")
         check_budget("steps", self.facet_count())
 
     def facet_count(self) -> int:
         return self.steps[0] * (self.steps[1] + (1 if self.lid else 0))
 
-    def for_zoom(self, zoom, light, view=None):
+    def for_zoom(self, zoom, light):
         if self.tolerance is None:
             return self
         around = steps_for(max(self.bottom_radius, self.top_radius) * zoom, self.tolerance)
@@ -434,7 +366,7 @@ class Lampshade(Shape):
                                    self.height * t])
         if self.lid:
             profile = np.vstack([profile, [0.0, self.height]])
-        return place(revolve(profile, around).reshape(-1, 4, 3), self.center, self.rotate)
+        return place(turn(profile, around).reshape(-1, 4, 3), self.center, self.rotate)
 
 
 @dataclass(frozen=True)
@@ -672,7 +604,7 @@ class Surface(Shape):
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
 
-    def for_zoom(self, zoom, light, view=None):
+    def for_zoom(self, zoom, light):
         if self.tolerance is None:
             return self
         # A chord of length h on a curve of curvature k (<= |f''|) misses it
@@ -722,7 +654,7 @@ class Revolution(Shape):
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
 
-    def for_zoom(self, zoom, light, view=None):
+    def for_zoom(self, zoom, light):
         if self.tolerance is None:
             return self
         function = _function(self.z, ("r",), self.params, "z")
@@ -740,7 +672,7 @@ class Revolution(Shape):
         around, along = self.steps
         r = np.linspace(0.0, self.radius, along + 1)
         z = np.broadcast_to(_heights(_function(self.z, ("r",), self.params, "z"), "z", ("r",), (r,)), r.shape)
-        return place(revolve(np.column_stack([r, z]), around).reshape(-1, 4, 3), self.center, self.rotate)
+        return place(turn(np.column_stack([r, z]), around).reshape(-1, 4, 3), self.center, self.rotate)
 
 
 KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,
@@ -767,7 +699,7 @@ def revolution(**params) -> Revolution:
     return Revolution(**params)
 
 
-def revolved(**params) -> Revolve:
+def revolve(**params) -> Revolve:
     """A profile turned about z; see :class:`Revolve`."""
     return Revolve(**params)
 

@@ -108,6 +108,13 @@ def vector(value, key: str, length: int, **limits) -> tuple:
     return tuple(number(v, f"{key}[{i}]", **limits) for i, v in enumerate(values))
 
 
+def boolean(value, key: str) -> bool:
+    """``value`` if it is ``true`` or ``false`` (not 0, 1 or a string)."""
+    if not isinstance(value, bool):
+        raise SceneError(key, f"must be true or false, got {value!r}")
+    return value
+
+
 def choice(value, key: str, allowed) -> str:
     if not isinstance(value, str) or value not in allowed:
         options = ", ".join(repr(a) for a in allowed)

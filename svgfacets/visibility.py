@@ -5,7 +5,7 @@ overlap cyclically, cross, or when a long facet is farther by its centre
 yet in front where it overlaps a small one. Here the order comes from the
 pairs that actually overlap on screen:
 
-1. :func:`svgfacets.ordering.overlap_pairs` finds them (sweep + separating
+1. :func:`svgfacets.pairs.overlap_pairs` finds them (sweep + separating
    axes); facets in no pair can be drawn at any time.
 2. For each pair, the overlap polygon (one facet clipped by the other's
    edges) is found, and the two facets' depths are compared at its
@@ -29,16 +29,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import clip_halfspace
-from . import ordering
-from .ordering import overlap_pairs
-
-#: Relative tolerance (times the scene's size) of every side-of-plane test.
-RELATIVE_TOLERANCE = 1e-9
+from . import pairs as pairing
+from .geometry import (RELATIVE_TOLERANCE, clip_halfspace, depth_planes, inward_halfplanes, newell,
+                       signed_area2, stack_padded)
 
 
 class TooManyPairs(RuntimeError):
-    """The exact order would examine too many pairs (see ordering.PAIR_BUDGET)."""
+    """The exact order would examine too many pairs (see pairs.PAIR_BUDGET)."""
 
 
 @dataclass
@@ -91,14 +88,13 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     """
     n = len(corners)
     tolerance = RELATIVE_TOLERANCE * scale
-    pairs = overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
+    pairs = pairing.overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
     if pairs is None:
-        raise TooManyPairs(f"more than {ordering.PAIR_BUDGET:,} candidate pairs of overlapping facets")
+        raise TooManyPairs(f"more than {pairing.PAIR_BUDGET:,} candidate pairs of overlapping facets")
     a, b = pairs
     # A facet seen edge-on projects to a segment: it hides nothing and has no
     # depth plane on screen, so it takes no part in the order.
-    x, y = screen[..., 0], screen[..., 1]
-    projected = 0.5 * np.abs((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))
+    projected = 0.5 * np.abs(signed_area2(screen))
     flat = projected <= 1e-9 * max(1.0, float(np.abs(screen).max(initial=1.0)))
     keep = ~flat[a] & ~flat[b]
     a, b = a[keep], b[keep]
@@ -130,15 +126,8 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
         split += int(np.sum(np.bincount(owners) > 1))
         pieces.extend(fragments)
         parents.extend(owners)
-    width = max(len(p) for p in pieces)
-    polygons = np.stack([_pad(p, width) for p in pieces])
+    polygons = stack_padded(pieces)
     return Ordered(free, polygons, np.asarray(parents, dtype=np.int64), len(a), cyclic, split, (a, b))
-
-
-def _pad(polygon: np.ndarray, width: int) -> np.ndarray:
-    if len(polygon) == width:
-        return polygon
-    return np.concatenate([polygon, np.repeat(polygon[-1:], width - len(polygon), axis=0)])
 
 
 # --------------------------------------------------------------------------
@@ -151,7 +140,7 @@ def _pair_constraints(corners, screen, depth_of, a, b, tolerance):
     # Each facet's depth plane once, whatever the number of pairs it is in.
     involved = np.unique(np.concatenate([a, b]))
     planes = np.zeros((len(corners), 3))
-    planes[involved] = _depth_planes(corners[involved], depth_of, screen[involved])
+    planes[involved] = depth_planes(screen[involved], depth_of(corners[involved]))
     da = _depth_at(planes[a], overlap)
     db = _depth_at(planes[b], overlap)
     difference = da - db          # > 0: a farther
@@ -166,20 +155,6 @@ def _pair_constraints(corners, screen, depth_of, a, b, tolerance):
     return behind, front, crossing
 
 
-def _depth_planes(corners, depth_of, screen):
-    """(m, 3) coefficients with depth = c0 u + c1 v + c2 on each facet's plane.
-
-    Fitted on the facet's own corners: depth is an affine function of the
-    screen position under the parallel projection (exact for a planar facet).
-    """
-    depth = depth_of(corners)
-    u, v = screen[..., 0], screen[..., 1]
-    design = np.stack([u, v, np.ones_like(u)], axis=-1)
-    normal = np.einsum("mki,mkj->mij", design, design)
-    right = np.einsum("mki,mk->mi", design, depth)
-    return np.linalg.solve(normal + 1e-300 * np.eye(3), right[..., None])[..., 0]
-
-
 def _depth_at(planes, points):
     """Depth of each plane under its screen points ``(m, P, 2)``."""
     return planes[:, None, 0] * points[..., 0] + planes[:, None, 1] * points[..., 1] + planes[:, None, 2]
@@ -192,15 +167,10 @@ def _clip_convex(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
     point of the subject (its depth comparison is then harmless: such pairs
     come only from the separating-axis slack).
     """
-    x, y = clip[..., 0], clip[..., 1]
-    sign = np.sign((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))
+    normals, offsets, _ = inward_halfplanes(clip)
     result = subject
     for i in range(clip.shape[1]):
-        start, end = clip[:, i], clip[:, (i + 1) % clip.shape[1]]
-        edge = end - start
-        inward = sign[:, None] * np.stack([-edge[:, 1], edge[:, 0]], axis=-1)
-        offset = -(inward * start).sum(axis=1)
-        result = _clip_halfplane(result, inward, offset)
+        result = _clip_halfplane(result, normals[:, i], offsets[:, i])
     return result
 
 
@@ -378,10 +348,8 @@ def _split(polygon, d, tolerance):
 
 
 def _area(polygon) -> float:
-    if len(polygon) < 3:
-        return 0.0
-    local = polygon - polygon.mean(axis=0)
-    return 0.5 * float(np.linalg.norm(np.cross(local, np.roll(local, -1, axis=0)).sum(axis=0)))
+    """Area of one planar 3D polygon ``(k, 3)``."""
+    return float(np.linalg.norm(newell(polygon[None])[0])) if len(polygon) >= 3 else 0.0
 
 
 def _unique_corners(polygon):

@@ -4,7 +4,7 @@ The references here share no code with the package's rendering path: a
 numpy polygon rasteriser (point samples and conservative pixel coverage)
 and analytic per-pixel classifications of the seed's figure. The z-buffer
 oracle (``zbuffer``, ``wrong_pixels_against_zbuffer``) and the polygon
-sampling it shares with the rasteriser here live in :mod:`svgfacets.metrics`,
+sampling it shares with the rasteriser here live in :mod:`svgfacets.measure.oracle`,
 so that ``svgfacets bench`` can use them; they are imported from there.
 """
 
@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 import svgfacets
-from svgfacets.metrics import edge_values, erode, pixel_candidates
-from svgfacets.metrics import wrong_pixels_against_zbuffer, zbuffer  # noqa: F401 (the tests' oracle)
+from svgfacets.measure.oracle import draw_list, edge_values, erode, pixel_candidates
+from svgfacets.measure.oracle import wrong_pixels_against_zbuffer, zbuffer  # noqa: F401 (the tests' oracle)
 from svgfacets.projection import basis
 
 #: A pixel whose colour leaves the range of the facets under it by more than
@@ -90,8 +90,6 @@ def seam_pixels(scene, scale=1):
     colours of the facets touching it in some channel. Returns
     ``(count, mask, interior pixel count)``.
     """
-    from svgfacets.render import draw_list
-
     screen, rgb, _, _ = draw_list(scene)
     width, height = scene.canvas.width * scale, scene.canvas.height * scale
     raster = svgfacets.rasterize(svgfacets.render(scene), scale=scale)[..., :3].astype(float)

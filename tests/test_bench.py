@@ -14,7 +14,9 @@ import sys
 
 import pytest
 
-from svgfacets import bench, cli
+from svgfacets import cli
+from svgfacets.measure import bench
+from svgfacets.scene import gallery_scenes
 
 TINY = bench.Config(levels=(8, 16), runs=1, size=120, shrink=0.25, fine=4, big_tori=False,
                     seed_steps=40, dot_step=0.03, tolerances=(2.0, 0.5))
@@ -104,7 +106,7 @@ def test_every_table_is_there_and_every_number_parses(report):
 
 def test_the_gallery_table_has_every_scene_and_errors_where_a_reference_exists(report):
     table = {row["scene"].split(" ")[0]: row for row in rows(section(report, "2. Gallery scenes"))}
-    assert sorted(table) == [p.stem for p in cli.gallery_scenes()]
+    assert sorted(table) == [p.stem for p in gallery_scenes()]
     for name, row in table.items():
         assert number(row["median ms"]) > 0 and number(row["bytes"]) > 500
         assert number(row["facets in"]) > 0 and number(row["polygons drawn"]) > 0

@@ -8,8 +8,9 @@ import pytest
 
 import svgfacets
 from svgfacets import cli
-from svgfacets.animation import Animation, animate, frame_scenes
-from svgfacets.render import draw_list, facets_and_normals, resolve_view, Stats
+from svgfacets import Animation
+from svgfacets.animation import animate, frame_scenes
+from helpers import draw_list
 import helpers
 from helpers import loop_area, parse_path, wrong_pixels_against_zbuffer, zbuffer
 
@@ -69,8 +70,7 @@ def test_lampshade_inside_is_shaded_with_inward_normals():
     scene = svgfacets.Scene([svgfacets.lampshade(steps=24)], light=svgfacets.Light(direction=(1, 1, 0.6)),
                             canvas=svgfacets.Canvas(width=300, height=300))
     screen, rgb, shape, depth = draw_list(scene)
-    facets, _ = facets_and_normals(scene, Stats())
-    view = resolve_view(scene, facets)
+    view = svgfacets.prepare(scene).view
     corners = scene.shapes[0].corners()
     outward = np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
     outward /= np.linalg.norm(outward, axis=1)[:, None]
@@ -105,7 +105,7 @@ def test_lampshade_shadow_is_a_ring_and_the_lid_fills_it():
         text = svgfacets.render(scene)
         d = re.search(r'<path clip-path="url\(#ground\)" d="([^"]*)"', text).group(1)
         loops = parse_path(d)
-        view = resolve_view(scene, facets_and_normals(scene, Stats())[0])
+        view = svgfacets.prepare(scene).view
         scale = view.zoom ** 2 * np.sin(np.pi / 4) * unit ** 2
         areas[lid] = (len(loops), abs(sum(loop_area(loop) for loop in loops)) / scale)
     # Straight down, the open shade shades the ring 0.5 < r < 1, the lidded one the disc.
@@ -116,12 +116,12 @@ def test_lampshade_shadow_is_a_ring_and_the_lid_fills_it():
 
 
 def test_revolve_profile_area_matches_the_cone():
-    shape = svgfacets.revolved(profile=[[1, 0], [0.5, 1]], steps=256)
+    shape = svgfacets.revolve(profile=[[1, 0], [0.5, 1]], steps=256)
     corners = shape.corners()
     area = 0.5 * np.linalg.norm(np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1]), axis=1).sum()
     exact = np.pi * (1 + 0.5) * np.hypot(0.5, 1)          # lateral area of the truncated cone
     assert 0 < exact - area < 1e-3 * exact
-    assert not shape.closed and svgfacets.revolved(profile=[[0, -1], [1, 0], [0, 1]]).closed
+    assert not shape.closed and svgfacets.revolve(profile=[[0, -1], [1, 0], [0, 1]]).closed
 
 
 # --------------------------------------------------------------------------

@@ -288,3 +288,54 @@ def test_clip_areas_add_up_for_vertical_polygons(polygon, where):
         # Still in the polygon's plane: same normal direction (unless a sliver).
         if area_upper > 1e-6:
             assert_allclose(unit_normals(upper)[0][0], unit_normals(polygon[None])[0][0], atol=1e-6)
+
+
+# --------------------------------------------------------------------------
+# The shared screen-polygon helpers (one of each: signed area, half-planes,
+# depth planes, padding)
+
+def test_signed_area2_is_the_shoelace_on_ints_and_floats():
+    from svgfacets.geometry import signed_area2
+    square = np.array([[[0, 0], [4, 0], [4, 3], [0, 3]]])         # counter-clockwise, y up
+    assert signed_area2(square).tolist() == [24] and signed_area2(square).dtype.kind == "i"
+    assert signed_area2(square[:, ::-1].astype(float)).tolist() == [-24.0]
+    triangle = np.array([[[0.0, 0.0], [2.0, 0.0], [0.0, 2.0], [0.0, 2.0]]])   # a repeated corner adds nothing
+    assert signed_area2(triangle).tolist() == [4.0]
+
+
+def test_inward_halfplanes_hold_the_polygon_whatever_its_winding():
+    from svgfacets.geometry import inward_halfplanes
+    rng = np.random.default_rng(2)
+    angles = np.sort(rng.uniform(0, 2 * np.pi, size=(20, 6)), axis=1)
+    polygons = np.stack([np.cos(angles), np.sin(angles)], axis=-1) * 3 + 1
+    polygons[::2] = polygons[::2, ::-1]                            # half of them clockwise
+    normals, offsets, proper = inward_halfplanes(polygons)
+    centroid = polygons.mean(axis=1)
+    inside = np.einsum("qed,qd->qe", normals, centroid) + offsets
+    outside = np.einsum("qed,qd->qe", normals, centroid + 10) + offsets
+    assert proper.all() and (inside > 0).all() and (outside < 0).any(axis=1).all()
+
+
+def test_depth_planes_recover_a_plane_and_survive_a_degenerate_facet():
+    from svgfacets.geometry import depth_planes
+    rng = np.random.default_rng(4)
+    screen = rng.uniform(-50, 50, size=(10, 4, 2))
+    truth = rng.normal(size=(10, 3))
+    depths = truth[:, None, 0] * screen[..., 0] + truth[:, None, 1] * screen[..., 1] + truth[:, None, 2]
+    np.testing.assert_allclose(depth_planes(screen, depths), truth, rtol=1e-9, atol=1e-9)
+    # corners on one screen line: the normal equations are singular, the fit still answers
+    line = np.array([[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [2.0, 2.0]]])
+    planes = depth_planes(np.concatenate([screen, line]), np.concatenate([depths, [[0.0, 1.0, 2.0, 2.0]]]))
+    np.testing.assert_allclose(planes[:10], truth, rtol=1e-6, atol=1e-6)
+    assert np.isfinite(planes).all()
+    u = line[0, :, 0]
+    np.testing.assert_allclose(planes[10, 0] * u + planes[10, 1] * u + planes[10, 2], [0, 1, 2, 2], atol=1e-9)
+
+
+def test_pad_corners_repeats_the_last_corner_for_batches_and_single_polygons():
+    from svgfacets.geometry import pad_corners, stack_padded
+    tri = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    assert pad_corners(tri, 5).tolist() == tri.tolist() + [[0.0, 1.0]] * 2
+    assert pad_corners(tri[None], 4)[0, 3].tolist() == [0.0, 1.0]
+    stacked = stack_padded([tri, np.zeros((5, 2))])
+    assert stacked.shape == (2, 5, 2) and stacked[0, 4].tolist() == [0.0, 1.0]

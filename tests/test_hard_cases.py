@@ -45,7 +45,7 @@ import pytest
 
 import svgfacets
 from svgfacets import Camera, Canvas, Ground, Light, Scene, SceneError
-from svgfacets.render import Stats, facets_and_normals, grid_scale, resolve_view
+from svgfacets import Stats, prepare
 from helpers import classify_raster, sphere_figure_classes
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -72,8 +72,7 @@ def render_checked(scene, stats=None):
 
 
 def view_of(scene):
-    facets, _ = facets_and_normals(scene, Stats())
-    return resolve_view(scene, facets)
+    return prepare(scene).view
 
 
 def wrong_pixels(scene):
@@ -149,7 +148,7 @@ def shadow_only_area(text, scene):
     """Area (px^2) of the shadow path alone, rasterised by cairosvg (nonzero fill)."""
     match = re.search(r'<path clip-path="url\(#ground\)" d="([^"]*)"', text)
     assert match, "no shadow path"
-    w, h, s = scene.canvas.width, scene.canvas.height, grid_scale(scene)
+    w, h, s = scene.canvas.width, scene.canvas.height, prepare(scene).units
     alone = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
              f'viewBox="0 0 {w * s} {h * s}"><path d="{match.group(1)}" fill="#000000"/></svg>')
     return float(svgfacets.rasterize(alone)[..., 3].astype(float).sum() / 255.0)
@@ -543,3 +542,16 @@ def test_a_collapsed_wireframe_writes_no_path_without_data():
     text = render_checked(scene)
     for path in ET.fromstring(text.encode()).iter(f"{SVG_NS}path"):
         assert path.get("d"), ET.tostring(path)
+
+
+def test_a_degenerate_facet_in_the_exact_order_does_not_stop_the_render():
+    """Found by tests/test_properties.py: tiny tessellations seen almost edge-on made
+    a facet's depth-plane fit singular (numpy.linalg.LinAlgError)."""
+    from svgfacets.scene import scene_from_dict
+    scene = scene_from_dict({
+        "canvas": {"width": 40, "height": 40, "precision": 0, "margin": 0.0},
+        "camera": {"alpha": 6.0, "azimuth": 0.0}, "light": {"direction": [1.0, 0.0, 0.0]},
+        "shape": [{"kind": "torus", "steps": [3, 3]}, {"kind": "sphere", "meridians": 3, "parallels": 1},
+                  {"kind": "sphere", "meridians": 3, "parallels": 2}],
+        "ground": {"z": -1.192092896e-07}})
+    assert svgfacets.render(scene).rstrip().endswith("</svg>")

@@ -11,7 +11,9 @@ import pytest
 
 import svgfacets
 from svgfacets.hidden import covered
-from svgfacets.render import Stats, draw_list
+from svgfacets import Stats
+from svgfacets.scene import gallery_scenes
+from helpers import draw_list
 from helpers import erode, zbuffer
 
 
@@ -81,7 +83,6 @@ def _samples(polygon, rng, count=200):
 
 
 def _gallery(name):
-    from svgfacets.cli import gallery_scenes
     return next(p for p in gallery_scenes() if p.name == name)
 
 
@@ -112,7 +113,7 @@ def test_every_reported_polygon_is_covered_by_later_ones(name, factor):
 def _without_removal(monkeypatch):
     """Turn the removal off: nothing is ever reported hidden."""
     import sys
-    monkeypatch.setattr(sys.modules["svgfacets.render"], "covered",
+    monkeypatch.setattr(sys.modules["svgfacets.hidden"], "covered",
                         lambda polygons, candidates, **options: np.zeros(len(polygons), bool))
 
 
@@ -158,8 +159,8 @@ def test_removal_shrinks_the_file_and_changes_pixels_only_on_edges(monkeypatch):
 def test_over_the_pair_budget_nothing_is_searched_but_the_ground_still_hides(monkeypatch):
     """With too many pairs the exact order falls back to the painter's and no
     polygon is tested against the others; what lies under the ground is."""
-    import svgfacets.ordering as ordering
-    monkeypatch.setattr(ordering, "PAIR_BUDGET", 10)
+    import svgfacets.pairs as pairs
+    monkeypatch.setattr(pairs, "PAIR_BUDGET", 10)
     scene = svgfacets.load_scene(_gallery("17-sunk-sphere.toml")).replace(
         canvas=svgfacets.Canvas(width=160, height=160), shapes=(svgfacets.torus(center=(0, 0, -1), steps=[24, 12]),))
     stats = Stats()

@@ -1,4 +1,4 @@
-"""Picture comparison (svgfacets.metrics) and ``svgfacets compare``.
+"""Picture comparison (svgfacets.measure.metrics) and ``svgfacets compare``.
 
 Small canvases throughout. The distances are checked against brute force
 and against geometry whose answer is known: a tessellated sphere's
@@ -20,9 +20,9 @@ import numpy as np
 import pytest
 
 import svgfacets
-from svgfacets import cli, metrics
-from svgfacets.metrics import ImageError
-from svgfacets.render import Stats, facets_and_normals, resolve_view
+from svgfacets import cli, prepare
+from svgfacets.measure import metrics
+from svgfacets.measure.metrics import ImageError
 
 REPO = Path(__file__).resolve().parents[1]
 SIZE = 240
@@ -42,8 +42,7 @@ def sphere_scene(meridians=96, camera=None, size=SIZE):
 def view():
     """The camera fitted to the 96-meridian sphere; every render below uses it."""
     scene = sphere_scene()
-    facets, _ = facets_and_normals(scene, Stats())
-    return resolve_view(scene, facets)
+    return prepare(scene).view
 
 
 def fixed(view, meridians=96, dx=0.0, dy=0.0) -> str:
@@ -306,7 +305,7 @@ def test_diff_image_marks_differences_in_red():
 
 
 # --------------------------------------------------------------------------
-# PNG, standard library only
+# PNG, through Pillow
 
 def test_png_round_trips_random_arrays(tmp_path):
     rng = np.random.default_rng(3)
@@ -391,18 +390,52 @@ def test_png_cross_checked_with_pillow():
     assert np.array_equal(metrics.decode_png(stream.getvalue()), image)
 
 
+def _pillow_png(image, mode: str) -> bytes:
+    """PNG bytes of ``image`` written by Pillow (which infers the mode from the array)."""
+    import io
+    from PIL import Image
+    picture = Image.fromarray(image)
+    assert picture.mode == mode
+    stream = io.BytesIO()
+    picture.save(stream, format="PNG")
+    return stream.getvalue()
+
+
+def test_png_reader_reads_what_other_tools_write():
+    """Palette, grey, grey + alpha and 16-bit grey PNGs (which the earlier
+    hand-written decoder refused) decode to their pixels."""
+    rng = np.random.default_rng(11)
+    rgb = rng.integers(0, 256, size=(7, 9, 3), dtype=np.uint8)
+    grey = rng.integers(0, 256, size=(7, 9), dtype=np.uint8)
+    opaque = np.full((7, 9, 1), 255, np.uint8)
+    # palette: colours chosen from a small table
+    from PIL import Image
+    table = rng.integers(0, 256, size=(16, 3), dtype=np.uint8)
+    picks = rng.integers(0, 16, size=(7, 9), dtype=np.uint8)
+    palette = Image.fromarray(picks, "P")
+    palette.putpalette(table.ravel().tolist())
+    import io
+    stream = io.BytesIO()
+    palette.save(stream, format="PNG")
+    assert np.array_equal(metrics.decode_png(stream.getvalue()), np.concatenate([table[picks], opaque], axis=-1))
+    expected_grey = np.concatenate([np.repeat(grey[..., None], 3, axis=-1), opaque], axis=-1)
+    assert np.array_equal(metrics.decode_png(_pillow_png(grey, "L")), expected_grey)
+    deep = grey.astype(np.uint16) * 257                     # the same levels in 16 bits
+    assert np.array_equal(metrics.decode_png(_pillow_png(deep, "I;16")), expected_grey)
+    with_alpha = np.stack([grey, grey[::-1]], axis=-1)
+    assert np.array_equal(metrics.decode_png(_pillow_png(with_alpha, "LA")),
+                          np.stack([grey, grey, grey, grey[::-1]], axis=-1))
+    assert np.array_equal(metrics.decode_png(_pillow_png(rgb, "RGB"))[..., :3], rgb)
+
+
 @pytest.mark.parametrize("build, message", [
-    (lambda: _png(2, 2, b"\x00\x00\x00" * 2, colour_type=3), "8-bit palette"),
-    (lambda: _png(2, 2, b"\x00" * 18, depth=16, colour_type=2), "16-bit RGB"),
-    (lambda: _png(2, 2, b"\x00\x00\x00" * 2, colour_type=0), "8-bit greyscale"),
-    (lambda: _png(2, 2, b"\x00" * 18, interlace=1), "interlaced"),
-    (lambda: _png(2, 2, b"\x00" * 17), "pixel data"),
-    (lambda: _png(2, 2, b"\x05" + b"\x00" * 17), "filter type 5"),
-    (lambda: _png(2, 2, b"\x00" * 18)[:-20], "truncated"),
-    (lambda: _corrupt(_png(2, 2, b"\x00" * 18)), "checksum"),
+    (lambda: _png(2, 2, b"\x00" * 17), "corrupt PNG"),
+    (lambda: _png(2, 2, b"\x05" + b"\x00" * 17), "corrupt PNG"),
+    (lambda: _png(2, 2, b"\x00" * 18)[:-20], "corrupt PNG"),
+    (lambda: _corrupt(_png(2, 2, b"\x00" * 18)), "corrupt PNG"),
     (lambda: b"GIF89a", "no PNG signature"),
 ])
-def test_png_reader_refuses_what_it_cannot_read(build, message):
+def test_png_reader_refuses_what_is_not_a_png(build, message):
     with pytest.raises(ImageError, match=message):
         metrics.decode_png(build(), "x.png")
 
@@ -423,8 +456,7 @@ SMALL = 96
 def pictures(tmp_path):
     """Two copies of a small sphere render, and the same moved 3 px right."""
     scene = small_scene(size=SMALL)
-    facets, _ = facets_and_normals(scene, Stats())
-    fit = resolve_view(scene, facets)
+    fit = prepare(scene).view
     moved = scene.replace(camera=svgfacets.Camera(zoom=fit.zoom, origin=(fit.origin[0] + 3, fit.origin[1])))
     paths = {"a": tmp_path / "a.svg", "b": tmp_path / "b.svg", "shifted": tmp_path / "shifted.svg"}
     svgfacets.render(scene, paths["a"])
@@ -472,7 +504,7 @@ def test_cli_compares_png_files(capsys, pictures, tmp_path):
 
 def test_cli_one_line_errors_exit_2(capsys, pictures, tmp_path):
     (tmp_path / "scene.toml").write_text("[canvas]\nwidth = 10\n")
-    (tmp_path / "p.png").write_bytes(_png(2, 2, b"\x00\x00\x00" * 2, colour_type=3))
+    (tmp_path / "p.png").write_bytes(_png(2, 2, b"\x00" * 17))
     small = tmp_path / "small.png"
     metrics.write_png(small, np.zeros((5, 5, 4), np.uint8))
     other = tmp_path / "other.png"
@@ -483,7 +515,7 @@ def test_cli_one_line_errors_exit_2(capsys, pictures, tmp_path):
         ((a, tmp_path / "missing.svg"), "missing.svg: cannot be read"),
         ((a, tmp_path), "is a directory"),
         ((tmp_path / "scene.toml", a), "scene.toml: not an SVG or PNG file"),
-        ((a, tmp_path / "p.png"), "p.png: unsupported PNG (8-bit palette)"),
+        ((a, tmp_path / "p.png"), "p.png: corrupt PNG"),
         ((small, other), "different sizes"),
         ((a, a, "--tolerance", "-1"), "--tolerance: must be a number >= 0"),
         ((a, a, "--tolerance", "nan"), "--tolerance"),

@@ -156,19 +156,19 @@ def test_cull_agrees_with_the_seeds_dist_test_on_the_sphere(N, NN):
 
 def _all_pairs(screen, slack):
     """Every pair (i < j) checked directly: boxes, then the separating axes (O(n^2), small n)."""
-    from svgfacets.ordering import _separated
+    from svgfacets.pairs import separated
     n = len(screen)
     i, j = np.triu_indices(n, 1)
     low, high = screen.min(axis=1), screen.max(axis=1)
     near = np.all((low[i] < high[j] - slack) & (low[j] < high[i] - slack), axis=1)
     i, j = i[near], j[near]
-    keep = ~_separated(screen[i], screen[j], slack) & ~_separated(screen[j], screen[i], slack)
+    keep = ~separated(screen[i], screen[j], slack) & ~separated(screen[j], screen[i], slack)
     return set(zip(i[keep].tolist(), j[keep].tolist()))
 
 
 @pytest.mark.parametrize("seed", range(6))
 def test_overlap_pairs_equal_all_pairs_checked_directly(seed):
-    from svgfacets.ordering import overlap_pairs
+    from svgfacets.pairs import overlap_pairs
     rng = np.random.default_rng(seed)
     n = 300
     centre = rng.uniform(0, 200, (n, 1, 2))
@@ -188,15 +188,14 @@ def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget():
     """131,072 facets of a 512 x 256 torus: the grid keeps its candidates few, so the
     exact order runs where an x sweep alone went over the budget."""
     import svgfacets
-    from svgfacets.ordering import overlap_pairs
-    from svgfacets.render import Stats, resolve_view, facets_and_normals
+    from svgfacets.pairs import overlap_pairs
     scene = svgfacets.Scene([svgfacets.torus(steps=[512, 256])], canvas=svgfacets.Canvas(width=400, height=400))
-    facets, normals = facets_and_normals(scene, Stats())
-    view = resolve_view(scene, facets)
-    front = normals @ view.eye > 0
+    frame = svgfacets.prepare(scene)
+    facets, view = frame.facets, frame.view
+    front = facets.normal @ view.eye > 0
     screen = view.project(facets.corners[front]) * 10
     assert len(screen) == 65536
     pairs = overlap_pairs(screen)
     assert pairs is not None            # (an x sweep alone would examine 18.8 million)
-    from svgfacets.ordering import _sweep_candidates
-    assert _sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5) is None
+    from svgfacets.pairs import sweep_candidates
+    assert sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5) is None

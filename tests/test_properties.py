@@ -31,7 +31,7 @@ import svgfacets
 from svgfacets import SceneError
 from svgfacets.colors import RAMPS
 from svgfacets.scene import scene_from_dict
-from svgfacets.render import grid_scale
+from svgfacets import prepare
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 
@@ -95,7 +95,7 @@ def test_random_valid_scenes_render_well_formed_integer_svg_deterministically(da
     root = ET.fromstring(text.encode("utf-8"))
     assert root.tag == f"{SVG_NS}svg"
     assert [int(v) for v in re.split(r"[ ,]+", root.get("viewBox"))] == [
-        0, 0, scene.canvas.width * grid_scale(scene), scene.canvas.height * grid_scale(scene)]
+        0, 0, scene.canvas.width * prepare(scene).units, scene.canvas.height * prepare(scene).units]
     # (A margin wider than half the canvas can shrink the figure to nothing
     # at precision 0, so paths may be empty; a wireframe then even writes a
     # <path> without d, see tests/test_hard_cases.py.)

@@ -1,4 +1,4 @@
-"""The ray-cast reference (svgfacets.reference) against independent answers.
+"""The ray-cast reference (svgfacets.measure.reference) against independent answers.
 
 Independent answers and tolerances:
 
@@ -29,7 +29,7 @@ import pytest
 
 import svgfacets
 from svgfacets.lighting import shade
-from svgfacets.reference import TOLERANCE, reference
+from svgfacets.measure.reference import TOLERANCE, reference
 from helpers import pixel_rays, seed_index, sphere_figure_classes
 
 
@@ -328,11 +328,15 @@ def test_height_field_mask_matches_the_render(shape):
 
 
 def test_the_camera_is_the_renders_even_with_a_tolerance():
-    from svgfacets.render import lit_facets, resolve_tolerances, Stats
+    from svgfacets import tolerance
+    from svgfacets.projection import view as fit
     scene = svgfacets.Scene([svgfacets.torus(tolerance=0.5), svgfacets.sphere(center=(1.5, 0, 0), radius=0.3,
                                                                              meridians=6, parallels=3)],
                             ground=svgfacets.Ground(z=-0.5), canvas=svgfacets.Canvas(width=90, height=70))
-    camera = lit_facets(resolve_tolerances(scene), Stats())[4]
+    resolved = tolerance.resolve(scene)
+    points = np.concatenate([s.corners().reshape(-1, 3) for s in resolved.shapes] + [scene.ground.polygon()])
+    c, canvas = scene.camera, scene.canvas
+    camera = fit(c.alpha, c.azimuth, None, None, points, canvas.width, canvas.height, canvas.margin)
     view = reference(scene).view
     assert view.zoom == camera.zoom and view.origin == camera.origin
     assert np.array_equal(view.eye, camera.eye)

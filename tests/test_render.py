@@ -14,14 +14,13 @@ import numpy as np
 import pytest
 
 import svgfacets
-from svgfacets.render import facets_and_normals, grid_scale, resolve_view, Stats
+from svgfacets import Stats, prepare
 from helpers import (classify_raster, loop_area, parse_path, point_segment_distance,
                      sphere_figure_classes)
 
 
 def view_of(scene):
-    facets, _ = facets_and_normals(scene, Stats())
-    return resolve_view(scene, facets)
+    return prepare(scene).view
 
 
 def white(scene):
@@ -78,7 +77,7 @@ def ellipse_outline(scene, view, samples=20000):
     t = np.linspace(0, 2 * np.pi, samples, endpoint=False)
     rim = np.asarray(sphere.center) + sphere.radius * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
     on_ground = rim - s * ((rim[:, 2] - ground.z) / s[2])[:, None]
-    return view.project(on_ground) * grid_scale(scene), center
+    return view.project(on_ground) * prepare(scene).units, center
 
 
 def test_shadow_area_and_outline_match_the_exact_ellipse():
@@ -86,7 +85,7 @@ def test_shadow_area_and_outline_match_the_exact_ellipse():
     view = view_of(scene)
     loops = shadow_loops(svgfacets.render(scene))
     assert len(loops) == 1
-    unit = grid_scale(scene)
+    unit = prepare(scene).units
     area = abs(loop_area(loops[0])) / unit ** 2
     s_z = scene.light.direction[2]
     # Exact: pi R^2 / |S_z| on the ground, shrunk on screen by sin(alpha).
@@ -111,7 +110,7 @@ def test_torus_shadow_keeps_its_hole():
     # and an inner one turning the other way; area pi ((R+r)^2 - (R-r)^2) = 4 pi R r.
     assert len(loops) == 2 and areas[0] * areas[1] < 0
     view = view_of(scene)
-    unit = grid_scale(scene)
+    unit = prepare(scene).units
     total = abs(sum(areas)) / unit ** 2
     exact = 4 * np.pi * 1.0 * 0.4 * view.zoom ** 2 * np.sin(np.deg2rad(45))
     assert abs(total - exact) / exact < 0.01      # 48 x 24 polygon tube: inscribed, ~0.3 % small
@@ -187,7 +186,6 @@ def test_same_scene_same_bytes():
 
 def test_wireframe_torus_outlines_every_visible_facet():
     """Facets that overlap nothing are still outlined one by one (regression)."""
-    from svgfacets.render import Stats
     scene = svgfacets.Scene([svgfacets.torus(steps=[24, 12], style="wireframe")],
                             canvas=svgfacets.Canvas(width=200, height=200))
     stats = Stats()

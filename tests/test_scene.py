@@ -70,8 +70,7 @@ def test_ground_defaults():
 def test_canvas_and_shape_defaults():
     canvas = Canvas()
     assert (canvas.width, canvas.height, canvas.precision) == (800, 800, None)
-    from svgfacets.render import grid_scale
-    assert grid_scale(svgfacets.Scene([], canvas=canvas)) == 10           # one decimal unless a tolerance asks
+    assert svgfacets.prepare(svgfacets.Scene([], canvas=canvas)).units == 10           # one decimal unless a tolerance asks
     sphere = Sphere()
     assert (sphere.radius, sphere.meridians, sphere.parallels) == (1.0, 150, 150)
     assert sphere.center == (0.0, 0.0, 0.0) and sphere.ramp == "red" and sphere.style == "shaded"
@@ -396,7 +395,7 @@ def test_loading_and_rendering_a_file_twice_is_identical(full_path, tmp_path):
 
 
 def test_render_stats_are_consistent():
-    from svgfacets.render import Stats
+    from svgfacets import Stats
     stats = Stats()
     svgfacets.render(small_scene(), stats=stats)
     assert stats.facets == 96

@@ -58,7 +58,7 @@ def test_underlay_costs_a_few_bytes_and_no_silhouette_growth(monkeypatch):
 def test_the_rim_keeps_its_exact_coverage():
     """The underlay stays off the antialiased rim of a convex shape: a black
     sphere on white covers its rim pixels as much as the exact disc does."""
-    from svgfacets.reference import reference
+    from svgfacets.measure.reference import reference
 
     scene = svgfacets.Scene([svgfacets.sphere(meridians=256, parallels=128, ramp=["#000000", "#000000"])],
                             canvas=svgfacets.Canvas(width=200, height=200, background="#ffffff"))

@@ -1,4 +1,4 @@
-"""Tolerance-driven tessellation, checked against the exact reference (svgfacets.reference).
+"""Tolerance-driven tessellation, checked against the exact reference (svgfacets.measure.reference).
 
 A shape given ``tolerance = t`` (px) must draw an outline within t px of the
 true shape's. Measured on rasters at 4x (pixels of 1/4 px), so the check
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import svgfacets
-from svgfacets.metrics import hausdorff
-from svgfacets.reference import reference
-from svgfacets.render import facets_and_normals, resolve_tolerances, resolve_view, Stats
+from svgfacets.measure.metrics import hausdorff
+from svgfacets.measure.reference import reference
+from svgfacets.tolerance import first_view, resolve as resolve_tolerances
 from helpers import monotone_chain
 
 FACTOR = 4
@@ -74,7 +74,7 @@ def chosen_and_fewest(size, tolerance, alpha, azimuth):
     resolved = resolve_tolerances(scene)
     chosen = resolved.shapes[0]
     budget = tolerance - np.sqrt(2) / 2 * 10.0 ** -resolved.canvas.precision
-    view = resolve_view(scene, facets_and_normals(scene, Stats())[0])
+    view = first_view(scene)
     fewest = None
     for meridians in range(6, 2 * chosen.meridians + 1):
         if view.zoom * (1 - np.cos(np.pi / meridians)) > budget:

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import svgfacets
-from svgfacets.render import Stats
+from svgfacets import Stats
 from helpers import (classify_raster, seam_pixels, sphere_figure_classes, wrong_pixels_against_zbuffer)
 from test_render import view_of
 

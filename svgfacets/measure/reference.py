@@ -70,12 +70,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .colors import parse_color
-from .geometry import rotation
-from .lighting import shade
-from .projection import View
-from .render import Stats, facets_and_normals, resolve_view
-from .shadow import HORIZON
+from .. import shapes
+from ..colors import parse_color
+from ..expression import as_function
+from ..frame import prepare
+from ..geometry import rotation
+from ..lighting import shade
+from ..projection import View
+from ..shadow import HORIZON
 
 #: Bisection stops when the bracket is below this fraction of the scene size.
 TOLERANCE = 1e-9
@@ -162,12 +164,9 @@ def reference(scene, scale: float = 1, samples: int = 1, chunk: int = CHUNK) -> 
         raise ValueError(f"samples must be >= 1, got {samples}")
     if not (scale > 0 and math.isfinite(scale)):
         raise ValueError(f"scale must be a positive number, got {scale}")
-    # The render's own camera: the facets it would draw (shapes with a
-    # ``tolerance`` first get their step counts, as render() does), fitted.
-    from . import render as _render
-    tessellated = _render.resolve_tolerances(scene) if hasattr(_render, "resolve_tolerances") else scene
-    facets, _ = facets_and_normals(tessellated, Stats())
-    view = resolve_view(tessellated, facets)
+    # The render's own camera: fitted to the facets it would draw (shapes
+    # with a ``tolerance`` first get their step counts, as render() does).
+    view = prepare(scene).view
     width = int(round(scene.canvas.width * scale))
     height = int(round(scene.canvas.height * scale))
     size = max([s.extent() for s in scene.shapes], default=1.0)
@@ -302,7 +301,6 @@ def _inside_polygon(points, corners):
 # Shapes.
 
 def _tracer(shape, size, pixels_per_unit):
-    from . import shapes
     if shape.style != "shaded":
         raise NotImplementedError(f"reference: the {shape.style} style of a {shape.kind} is not supported")
     kinds = {shapes.Sphere: _Sphere, shapes.Torus: _Torus, shapes.Surface: _Surface,
@@ -482,7 +480,6 @@ def _slab(start, rate, low, high, s0, s1):
 
 class _Surface(_HeightField):
     def __init__(self, shape, size, pixels_per_unit):
-        from .expression import as_function
         super().__init__(shape, size, pixels_per_unit)
         self.f = as_function(shape.z, ("x", "y"), shape.params, "z")
         self.x, self.y = tuple(map(float, shape.x)), tuple(map(float, shape.y))
@@ -519,7 +516,6 @@ class _Surface(_HeightField):
 
 class _Revolution(_HeightField):
     def __init__(self, shape, size, pixels_per_unit):
-        from .expression import as_function
         super().__init__(shape, size, pixels_per_unit)
         self.f = as_function(shape.z, ("r",), shape.params, "z")
         self.radius = float(shape.radius)

@@ -11,11 +11,10 @@ change) are compared pixel by pixel, with numpy only:
 * the **shading** is compared where both silhouettes cover the pixel: the
   mean and the 95th percentile of the largest channel difference;
 * :func:`diff_image` draws where the pictures differ, and :func:`write_png`
-  writes it (a small PNG encoder; :func:`read_png` decodes 8-bit RGB and
-  RGBA PNG files, so PNG renders can be compared too);
-* :func:`wrong_pixels_against_zbuffer` checks a render's visibility against
-  a z-buffer of its own facets (:func:`zbuffer`): the tests' exactness oracle,
-  also used by ``svgfacets bench``.
+  writes it (through Pillow; :func:`read_png` reads any PNG, so renders
+  from other tools can be compared too);
+* the z-buffer oracle of a render's visibility is in
+  :mod:`svgfacets.measure.oracle`.
 
 Colours are compared premultiplied by their alpha, as RGBA: for opaque
 pictures (every svgfacets render) these are the plain 0..255 levels, and
@@ -30,14 +29,15 @@ fully transparent pixels are all alike whatever colour they carry.
 
 from __future__ import annotations
 
+import io
 import math
 import os
-import struct
-import zlib
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+
+from .raster import rasterize
 
 #: A pixel belongs to a silhouette when it differs from the background by
 #: more than this many levels in some channel.
@@ -216,7 +216,7 @@ def masks(rgba, background=None) -> np.ndarray:
 def background_rgba(background) -> np.ndarray:
     """A background colour as ``(4,) uint8`` RGBA (opaque unless given an alpha)."""
     if isinstance(background, str):
-        from .colors import parse_color
+        from ..colors import parse_color
         try:
             rgb = parse_color(background, "background")
         except ValueError as error:
@@ -360,132 +360,6 @@ def _squared_distance_1d(f: np.ndarray) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------
-# The exactness oracle: a z-buffer of the same planar facets
-#
-# Shared by the tests (tests/helpers.py imports it) and ``svgfacets bench``.
-
-
-def pixel_candidates(polygons, width, height, pad=0):
-    """Every (facet, pixel) pair whose pixel meets the facet's bounding box.
-
-    Returns ``(facet, px, py)``, three int arrays of the same length.
-    """
-    low = np.floor(polygons.min(axis=1)).astype(int) - pad
-    high = np.ceil(polygons.max(axis=1)).astype(int) + pad
-    low = np.clip(low, 0, [width, height])
-    high = np.clip(high, 0, [width, height])
-    span = np.maximum(high - low, 0)
-    counts = span[:, 0] * span[:, 1]
-    facet = np.repeat(np.arange(len(polygons)), counts)
-    offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
-    px = low[facet, 0] + offset % np.maximum(span[facet, 0], 1)
-    py = low[facet, 1] + offset // np.maximum(span[facet, 0], 1)
-    return facet, px, py
-
-
-def edge_values(polygons, facet, points):
-    """Edge functions ``(m, k)`` of each point against its facet's edges, >= 0 inside."""
-    start = polygons[facet]
-    end = np.roll(polygons, -1, axis=1)[facet]
-    x, y = polygons[..., 0], polygons[..., 1]
-    sign = np.sign((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(axis=1))[facet]
-    edge = end - start
-    rel = points[:, None, :] - start
-    return sign[:, None] * (edge[..., 0] * rel[..., 1] - edge[..., 1] * rel[..., 0])
-
-
-def erode(mask, steps=1):
-    """Binary erosion by the 3 x 3 square, ``steps`` times (edges count as outside)."""
-    for _ in range(steps):
-        padded = np.pad(mask, 1, constant_values=False)
-        out = np.ones_like(mask)
-        for dy in range(3):
-            for dx in range(3):
-                out &= padded[dy:dy + mask.shape[0], dx:dx + mask.shape[1]]
-        mask = out
-    return mask
-
-
-def zbuffer(polygons, depths, width, height, factor=4):
-    """Nearest facet at each of ``factor`` x ``factor`` samples per pixel.
-
-    Parameters
-    ----------
-    polygons : (n, k, 2) float, screen px (convex, planar facets)
-    depths : (n, k) float, depth of each corner (larger = farther)
-
-    Returns ``(h * factor, w * factor) int``: facet index, -1 for none.
-    Depth is interpolated on each facet's plane, an affine function of the
-    screen position under the parallel projection; equal depths keep the
-    lower index.
-    """
-    big = polygons * factor
-    w, h = width * factor, height * factor
-    best = np.full(h * w, np.inf)
-    winner = np.full(h * w, -1, dtype=np.int64)
-    plane = depth_planes(big, depths)
-    for chunk in np.array_split(np.arange(len(big)), max(1, len(big) // 3000)):
-        part = big[chunk]
-        facet, px, py = pixel_candidates(part, w, h)
-        points = np.stack([px + 0.5, py + 0.5], axis=1)
-        inside = np.all(edge_values(part, facet, points) >= 0, axis=1)
-        index, px, py = chunk[facet[inside]], px[inside], py[inside]
-        depth = plane[index, 0] * (px + 0.5) + plane[index, 1] * (py + 0.5) + plane[index, 2]
-        flat = py * w + px
-        order = np.lexsort((index, depth, flat))
-        flat, depth, index = flat[order], depth[order], index[order]
-        first = np.r_[True, flat[1:] != flat[:-1]]
-        flat, depth, index = flat[first], depth[first], index[first]
-        better = depth < best[flat]
-        best[flat[better]] = depth[better]
-        winner[flat[better]] = index[better]
-    return winner.reshape(h, w)
-
-
-def depth_planes(polygons, depths):
-    """(n, 3) coefficients a, b, c with depth = a u + b v + c on each facet.
-
-    Least squares over the corners: exact for planar facets, and a repeated
-    corner does no harm.
-    """
-    u, v = polygons[..., 0], polygons[..., 1]
-    design = np.stack([u, v, np.ones_like(u)], axis=-1)
-    normal = np.einsum("nki,nkj->nij", design, design)
-    right = np.einsum("nki,nk->ni", design, depths)
-    return np.linalg.solve(normal, right[..., None])[..., 0]
-
-
-def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
-    """Pixels whose colour is not that of the nearest facet, away from edges.
-
-    The facets are the render's own visible ones (:func:`svgfacets.render.draw_list`).
-    A pixel counts when all its ``factor**2`` samples see the same facet and
-    its 8 neighbours do too (the 1 px band around edges is left out); it is
-    wrong when its cairosvg colour differs from that facet's colour by more
-    than 2 levels in some channel. Returns ``(wrong, checked)``.
-    """
-    from .raster import rasterize
-    from .render import draw_list, render
-
-    screen, rgb, _, depth = draw_list(scene)
-    width, height = scene.canvas.width * scale, scene.canvas.height * scale
-    winner = zbuffer(screen * scale, depth, width, height, factor)
-    blocks = winner.reshape(height, factor, width, factor)
-    first = blocks[:, 0, :, 0]
-    uniform = np.all(blocks == first[:, None, :, None], axis=(1, 3)) & (first >= 0)
-    same_as_neighbours = uniform.copy()
-    padded = np.pad(first, 1, constant_values=-2)
-    for dy in range(3):
-        for dx in range(3):
-            same_as_neighbours &= padded[dy:dy + height, dx:dx + width] == first
-    checked = erode(uniform, 1) & same_as_neighbours
-    raster = rasterize(render(scene), scale=scale)[..., :3].astype(int)
-    expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
-    wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
-    return int(wrong.sum()), int(checked.sum())
-
-
-# --------------------------------------------------------------------------
 # Inputs
 
 
@@ -603,7 +477,6 @@ def _px(value) -> float | None:
 
 
 def _rasterize(data: bytes, name: str, width: int | None, height: int | None) -> np.ndarray:
-    from .raster import rasterize
     try:
         image = rasterize(data, width=width, height=height)
     except MemoryError:
@@ -645,140 +518,57 @@ def diff_image(a, b) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------
-# PNG, with the standard library
+# PNG, through Pillow (installed with cairosvg)
 
 
 def encode_png(rgba) -> bytes:
-    """PNG bytes of an ``(h, w, 4)`` (or ``(h, w, 3)``) uint8 array: 8-bit
-    RGBA, filter 0 on every row, zlib level 6."""
+    """PNG bytes of an ``(h, w, 4)`` (or ``(h, w, 3)``) uint8 array, as 8-bit RGBA."""
+    from PIL import Image
     image = as_rgba(rgba)
     h, w = image.shape[:2]
     if h == 0 or w == 0:
         raise ImageError(f"a PNG needs at least one pixel, got {w} x {h}")
-    raw = np.zeros((h, 1 + 4 * w), np.uint8)          # column 0: filter type 0 (None)
-    raw[:, 1:] = image.reshape(h, 4 * w)
-    header = struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)
-    return PNG_SIGNATURE + _chunk(b"IHDR", header) + _chunk(b"IDAT", zlib.compress(raw.tobytes(), 6)) + _chunk(b"IEND", b"")
-
-
-def _chunk(kind: bytes, data: bytes) -> bytes:
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    stream = io.BytesIO()
+    Image.fromarray(image, "RGBA").save(stream, format="PNG")
+    return stream.getvalue()
 
 
 def write_png(path, rgba) -> Path:
     """Write ``rgba`` as a PNG file, atomically (:func:`svgfacets.writer.write_atomic`)."""
-    from .writer import write_atomic
+    from ..writer import write_atomic
     target = Path(path)
     write_atomic(target, encode_png(rgba))
     return target
 
 
 def read_png(path) -> np.ndarray:
-    """An ``(h, w, 4) uint8`` array from an 8-bit RGB or RGBA PNG file."""
+    """An ``(h, w, 4) uint8`` array from any PNG file Pillow reads."""
     path = Path(path)
     return decode_png(path.read_bytes(), str(path))
 
 
-_COLOUR_TYPES = {0: "greyscale", 2: "RGB", 3: "palette", 4: "greyscale with alpha", 6: "RGBA"}
-
-
 def decode_png(data: bytes, name: str = "PNG") -> np.ndarray:
-    """Decode an 8-bit RGB or RGBA, non-interlaced PNG (filters 0 to 4).
+    """Decode any PNG (palette, grey, 16-bit, interlaced...) to ``(h, w, 4) uint8`` RGBA.
 
-    Anything else (palette, greyscale, 16-bit, interlaced, a bad checksum or
-    truncated data) raises :class:`ImageError` naming ``name`` and the reason.
+    Anything that is not a readable PNG raises :class:`ImageError` naming
+    ``name`` and the reason.
     """
+    from PIL import Image, UnidentifiedImageError
     data = bytes(data)
     if not data.startswith(PNG_SIGNATURE):
         raise ImageError(f"{name}: not a PNG file (no PNG signature)")
-    position, header, idat = len(PNG_SIGNATURE), None, []
-    while True:
-        if position + 8 > len(data):
-            raise ImageError(f"{name}: truncated PNG (no IEND chunk)")
-        length, kind = struct.unpack(">I4s", data[position:position + 8])
-        body = data[position + 8:position + 8 + length]
-        crc = data[position + 8 + length:position + 12 + length]
-        if len(body) != length or len(crc) != 4:
-            raise ImageError(f"{name}: truncated PNG (chunk {kind!r} is cut short)")
-        if struct.unpack(">I", crc)[0] != zlib.crc32(kind + body) & 0xFFFFFFFF:
-            raise ImageError(f"{name}: corrupt PNG (bad checksum in chunk {kind.decode('latin-1')!r})")
-        position += 12 + length
-        if header is None and kind != b"IHDR":
-            raise ImageError(f"{name}: corrupt PNG (IHDR is not the first chunk)")
-        if kind == b"IHDR":
-            if length != 13 or header is not None:
-                raise ImageError(f"{name}: corrupt PNG (bad IHDR chunk)")
-            header = struct.unpack(">IIBBBBB", body)
-            _check_header(header, name)
-        elif kind == b"IDAT":
-            idat.append(body)
-        elif kind == b"IEND":
-            break
-        elif kind != b"PLTE" and not kind[0] & 0x20:   # a critical chunk this decoder does not know
-            raise ImageError(f"{name}: unsupported PNG (critical chunk {kind.decode('latin-1')!r})")
-    width, height, _, colour_type = header[:4]
-    channels = 3 if colour_type == 2 else 4
-    expected = height * (1 + width * channels)
-    inflater = zlib.decompressobj()
     try:
-        raw = inflater.decompress(b"".join(idat), expected + 1)
-    except zlib.error as error:
+        with Image.open(io.BytesIO(data)) as image:
+            image.verify()                  # every chunk's checksum, through to IEND
+        with Image.open(io.BytesIO(data)) as image:
+            if image.width * image.height > MAX_PIXELS:
+                raise ImageError(f"{name}: {image.width} x {image.height} px is more than {MAX_PIXELS:,} pixels")
+            if image.mode in ("I;16", "I;16B", "I", "I;16L"):
+                # 16-bit grey: keep the top 8 bits (Pillow's RGBA conversion clips instead).
+                grey = (np.asarray(image, dtype=np.uint32) >> 8).astype(np.uint8)
+                return as_rgba(np.dstack([grey, grey, grey, np.full_like(grey, 255)]))
+            return as_rgba(np.asarray(image.convert("RGBA")))
+    except ImageError:
+        raise
+    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as error:
         raise ImageError(f"{name}: corrupt PNG ({error})") from None
-    if len(raw) != expected:
-        raise ImageError(f"{name}: corrupt PNG ({len(raw):,} bytes of pixel data, expected {expected:,})")
-    rows = np.frombuffer(raw, np.uint8).reshape(height, 1 + width * channels)
-    filters = rows[:, 0]
-    if filters.max() > 4:
-        raise ImageError(f"{name}: corrupt PNG (filter type {int(filters.max())} on row "
-                         f"{int(np.argmax(filters > 4))})")
-    pixels = _unfilter(rows[:, 1:].reshape(height, width, channels), filters)
-    return as_rgba(pixels)
-
-
-def _check_header(header, name: str) -> None:
-    width, height, depth, colour_type, compression, filtering, interlace = header
-    if depth != 8 or colour_type not in (2, 6):
-        kind = _COLOUR_TYPES.get(colour_type, f"colour type {colour_type}")
-        raise ImageError(f"{name}: unsupported PNG ({depth}-bit {kind}); only 8-bit RGB and RGBA are read")
-    if interlace != 0:
-        raise ImageError(f"{name}: unsupported PNG (interlaced); only non-interlaced PNGs are read")
-    if compression != 0 or filtering != 0:
-        raise ImageError(f"{name}: corrupt PNG (unknown compression or filter method)")
-    if width == 0 or height == 0:
-        raise ImageError(f"{name}: corrupt PNG (size {width} x {height})")
-    if width * height > MAX_PIXELS:
-        raise ImageError(f"{name}: {width} x {height} px is more than {MAX_PIXELS:,} pixels")
-
-
-def _unfilter(filtered: np.ndarray, filters: np.ndarray) -> np.ndarray:
-    """Undo the PNG row filters (None, Sub, Up, Average, Paeth).
-
-    Pixel (y, x) depends on (y, x-1), (y-1, x) and (y-1, x-1) only, so every
-    anti-diagonal ``x + y = d`` is reconstructed at once from the previous
-    two: ``h + w - 1`` vectorised steps whatever the filters are.
-    """
-    h, w, channels = filtered.shape
-    if not filters.any():
-        return filtered.copy()
-    if np.all(filters != 1) and np.all(filters != 3) and np.all(filters != 4):
-        # None and Up only: a running sum down the columns, restarted at None rows.
-        out = filtered.astype(np.int64)
-        for y in range(1, h):
-            if filters[y] == 2:
-                out[y] = (out[y] + out[y - 1]) & 255
-        return out.astype(np.uint8)
-    out = np.zeros((h + 1, w + 1, channels), np.int32)        # a zero row above, a zero column left
-    source = filtered.astype(np.int32)
-    kind = filters.astype(np.int64)
-    for d in range(h + w - 1):
-        y = np.arange(max(0, d - w + 1), min(h, d + 1))
-        x = d - y
-        left, up, corner = out[y + 1, x], out[y, x + 1], out[y, x]
-        f = kind[y][:, None]
-        estimate = left + up - corner
-        pa, pb, pc = np.abs(estimate - left), np.abs(estimate - up), np.abs(estimate - corner)
-        paeth = np.where((pa <= pb) & (pa <= pc), left, np.where(pb <= pc, up, corner))
-        predictor = np.select([f == 1, f == 2, f == 3, f == 4],
-                              [left, up, (left + up) >> 1, paeth], default=0)
-        out[y + 1, x + 1] = (source[y, x] + predictor) & 255
-    return out[1:, 1:].astype(np.uint8)

@@ -22,7 +22,6 @@ import math
 import os
 import platform
 import re
-import statistics
 import sys
 import time
 from dataclasses import dataclass
@@ -31,16 +30,20 @@ from pathlib import Path
 
 import numpy as np
 
-from .animation import frame_scenes
-from .colors import hex_color, parse_color
-from .metrics import distance_transform, hausdorff, outline, wrong_pixels_against_zbuffer
+from .. import tolerance
+from ..animation import frame_scenes
+from ..colors import hex_color, parse_color
+from ..frame import prepare
+from ..render import Stats, render
+from ..scene import Camera, Canvas, Ground, Scene, gallery_scenes, load_scene, seed_scene
+from ..shadow import dot_grid, shadow_layer
+from ..shapes import sphere, torus
+from ..writer import OutputError, write_atomic
+from .metrics import distance_transform, hausdorff, outline
+from .oracle import wrong_pixels_against_zbuffer
 from .raster import rasterize
 from .reference import reference
-from .render import Stats, lit_facets, render, resolve_tolerances, shadow_layer
-from .scene import Camera, Canvas, Ground, Scene, load_scene, seed_scene
-from .shadow import dot_grid
-from .shapes import sphere, torus
-from .writer import OutputError, write_atomic
+from .timing import interleaved
 
 MARKDOWN = "speed_vs_error.md"
 PLOT = "speed_vs_error.png"
@@ -208,20 +211,6 @@ def probe(scene: Scene) -> Scene:
 
 
 # --------------------------------------------------------------------------- timing
-
-def interleaved(jobs: dict, runs: int, warm_up: bool = True) -> dict:
-    """A warm-up round (unless the caller has just run every job), then ``runs`` rounds
-    each running every job once, in the same order; medians in ms."""
-    for job in jobs.values() if warm_up else ():
-        job()
-    times = {name: [] for name in jobs}
-    for _ in range(runs):
-        for name, job in jobs.items():
-            started = time.perf_counter()
-            job()
-            times[name].append((time.perf_counter() - started) * 1e3)
-    return {name: statistics.median(values) for name, values in times.items()}
-
 
 def renders(scenes: dict, runs: int):
     """Each scene's SVG text and Stats, and its median render time (ms, interleaved; the
@@ -419,7 +408,7 @@ def tolerance_section(cfg: Config, progress) -> str:
         first = scenes[cfg.tolerances[0]]
         ref, classifier, cache = reference(first), Classifier(probe(first)), {}
         for t, scene in scenes.items():
-            resolved = resolve_tolerances(scene)
+            resolved = tolerance.resolve(scene)
             shape = resolved.shapes[0]
             counts = (f"{shape.meridians} x {shape.parallels}" if shape.kind == "sphere"
                       else " x ".join(map(str, shape.steps)))
@@ -469,7 +458,7 @@ def sweep(name: str, make, cfg: Config, progress):
     classifier = Classifier(probe(scenes[cfg.levels[0]]))
     refs, fine_cache, data = {}, {}, []
     for n, scene in scenes.items():
-        view = lit_facets(scene, Stats())[4]          # the reference is redone when the fitted view moves
+        view = prepare(scene).view          # the reference is redone when the fitted view moves
         key = (view.zoom, tuple(view.origin))
         if key not in refs:
             refs = {key: reference(scene)}
@@ -496,15 +485,10 @@ def sweep(name: str, make, cfg: Config, progress):
 
 # --------------------------------------------------------------------------- 2. gallery
 
-def gallery_paths() -> list[Path]:
-    from .cli import gallery_scenes
-    return gallery_scenes()
-
-
 def gallery_section(cfg: Config, progress) -> tuple[str, list[dict]]:
     """Every gallery scene (an animation's first frame): time, bytes, facets, and errors
     where :func:`svgfacets.reference.reference` can trace its shapes."""
-    paths = gallery_paths()
+    paths = gallery_scenes()
     if not paths:
         return "No gallery scenes were found (is the package installed whole?).", []
     sources = {p.stem: load_scene(p) for p in paths}
@@ -562,7 +546,8 @@ def with_dots(plain: str, scene: Scene, circles: str) -> str:
 def shadows_section(cfg: Config, progress) -> str:
     scene = seed_figure(cfg)
     ball, ground = scene.shapes[0], scene.ground
-    facets, normals, two_sided, _, camera = lit_facets(scene, Stats())
+    frame = prepare(scene)
+    camera = frame.view
     precision = scene.canvas.precision
     no_shadow = scene.replace(ground=Ground(shadow=False))
 
@@ -571,7 +556,7 @@ def shadows_section(cfg: Config, progress) -> str:
 
     jobs = {"dots": dots,
             "dots drawn": lambda: dot_circles(dots(), camera, precision, ground.shadow_color),
-            "polygon": lambda: shadow_layer(scene, facets, normals, two_sided, camera),
+            "polygon": lambda: shadow_layer(frame),
             "render": lambda: render(scene),
             "render, no shadow": lambda: render(no_shadow)}
     times = interleaved(jobs, cfg.runs)
@@ -612,7 +597,7 @@ def shadows_section(cfg: Config, progress) -> str:
 
 def hard_scenes(cfg: Config) -> dict:
     """The visibility cases: the gallery's hard scenes, a coarse torus through a sphere, big tori."""
-    paths = {p.stem: p for p in gallery_paths()}
+    paths = {p.stem: p for p in gallery_scenes()}
     cases = {name: shrink(load_scene(paths[name]), cfg.shrink) for name in HARD if name in paths}
     canvas = shrink(Scene(canvas=Canvas(width=300, height=240)), cfg.shrink).canvas
     cases["coarse torus (6 x 4), sphere through it"] = Scene(

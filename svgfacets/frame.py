@@ -1,0 +1,109 @@
+"""``prepare(scene) -> Frame``: everything the stages need, derived from the scene once.
+
+A frame holds the tessellated facets with their normals (two-sided ones
+turned towards the eye) and ramp indices, the fitted view, the SVG's
+integer coordinate units per px, the scene's size (for tolerances), the
+colour tables and whether the scene is one closed convex shape. Every stage
+after it takes the frame (or plain arrays), never the scene alone, so no
+value is derived twice.
+
+>>> import svgfacets
+>>> frame = svgfacets.prepare(svgfacets.Scene([svgfacets.sphere(meridians=8, parallels=4)]))
+>>> len(frame.facets), frame.units, frame.convex
+(48, 10, True)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .colors import hex_table
+from .facets import Facets, tessellate
+from .geometry import RELATIVE_TOLERANCE
+from .lighting import shade
+from .projection import View, fit_view
+from . import tolerance
+
+#: Screen coordinates are clamped to this many px around the canvas before
+#: they become integers (far beyond any canvas; no int64 overflow).
+GUARD = 1e12
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A scene prepared for drawing.
+
+    Attributes
+    ----------
+    scene : Scene
+        The scene with its tolerances resolved into step counts.
+    facets : Facets
+        Every facet of nonzero area, normals towards the side seen, shaded.
+    view : View
+        The fitted projection.
+    units : int
+        SVG coordinate units per px (``10 ** precision``): coordinates are
+        written as integers in a viewBox scaled by it.
+    size : float
+        The largest shape's extent, the scale of every relative tolerance.
+    palettes : (shapes, 256, 3) uint8
+        Each shape's colour per ramp index.
+    tables : (shapes, 256) str
+        The same as ``'#rrggbb'``, formatted once.
+    wire : (shapes,) bool
+        Shapes drawn as wireframes.
+    convex : bool
+        One closed convex shape: culling alone orders it.
+    made, dropped : int
+        Facets tessellated, and of those the zero-area ones left out.
+    """
+
+    scene: object
+    facets: Facets
+    view: View
+    units: int
+    size: float
+    palettes: np.ndarray
+    tables: np.ndarray
+    wire: np.ndarray
+    convex: bool
+    made: int
+    dropped: int
+
+    @property
+    def tolerance(self) -> float:
+        """The scene-relative tolerance of side-of-plane and zero tests."""
+        return RELATIVE_TOLERANCE * self.size
+
+    def to_units(self, points: np.ndarray) -> np.ndarray:
+        """World points ``(..., 3)`` -> integer SVG coordinates ``(..., 2)``."""
+        return snap(self.view.project(points), self.units)
+
+
+def prepare(scene) -> Frame:
+    """Resolve tolerances, tessellate, fit the view, turn two-sided facets
+    towards the eye and shade: the :class:`Frame` every stage draws from."""
+    scene = tolerance.resolve(scene)
+    size = max([s.extent() for s in scene.shapes], default=1.0)
+    facets, dropped = tessellate(scene.shapes, size)
+    view = fit_view(scene, facets.corners)
+    # An open surface is seen from both sides: shade the side facing the eye.
+    away = facets.two_sided & (facets.normal @ view.eye < 0)
+    normal = np.where(away[:, None], -facets.normal, facets.normal)
+    facets = facets.replace(normal=normal, index=shade(normal, scene.light, view.eye))
+    precision = 1 if scene.canvas.precision is None else scene.canvas.precision
+    palettes = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
+    shapes = scene.shapes
+    return Frame(
+        scene=scene, facets=facets, view=view, units=10 ** precision, size=size,
+        palettes=palettes, tables=np.stack([hex_table(p) for p in palettes]) if shapes else None,
+        wire=np.array([s.style == "wireframe" for s in shapes], dtype=bool),
+        convex=len(shapes) == 1 and shapes[0].convex and shapes[0].closed,
+        made=len(facets) + dropped, dropped=dropped)
+
+
+def snap(screen: np.ndarray, units: int) -> np.ndarray:
+    """Screen px -> integer SVG coordinates (``units`` per px)."""
+    return np.rint(np.clip(screen, -GUARD, GUARD) * units).astype(np.int64)

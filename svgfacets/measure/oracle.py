@@ -1,0 +1,145 @@
+"""The exactness oracle: a z-buffer of the render's own planar facets.
+
+:func:`draw_list` lists the polygons the pipeline orders (through the same
+stages as :func:`svgfacets.render`); :func:`zbuffer` finds the nearest of
+them at each sample, independently of any order; and
+:func:`wrong_pixels_against_zbuffer` counts the pixels of the cairosvg
+raster whose colour is not that nearest facet's. Shared by the tests
+(``tests/helpers.py``) and ``svgfacets bench``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..frame import prepare
+from ..geometry import depth_planes, pad_corners, signed_area2
+from ..ordering import arrange
+from ..render import render
+from .raster import rasterize
+
+
+def draw_list(scene):
+    """The visible facets as the pipeline orders them: screen polygons (px) and colours.
+
+    Returns ``(screen (n, K, 2) float, rgb (n, 3) uint8, shape (n,) int,
+    depth (n, K) float)``: per batch (side of the ground), first the facets
+    that overlap nothing, then the ordered ones (or their fragments). The
+    tests rasterise this independently of the SVG.
+    """
+    frame = prepare(scene)
+    polygons, owners_of = [], []
+    for batch in arrange(frame).batches:
+        width = max(batch.facets.corners.shape[1], batch.polygons.shape[1])
+        polygons.append(np.concatenate([pad_corners(batch.facets.corners[batch.free], width),
+                                        pad_corners(batch.polygons, width)]))
+        owners = np.concatenate([np.flatnonzero(batch.free), batch.parents])
+        owners_of.append((batch.facets.shape[owners], batch.facets.index[owners]))
+    width = max(p.shape[1] for p in polygons)
+    polygons = np.concatenate([pad_corners(p, width) for p in polygons])
+    shapes = np.concatenate([s for s, _ in owners_of])
+    indices = np.concatenate([i for _, i in owners_of])
+    return (frame.view.project(polygons), frame.palettes[shapes, indices], shapes, frame.view.depth(polygons))
+
+
+def pixel_candidates(polygons, width, height, pad=0):
+    """Every (facet, pixel) pair whose pixel meets the facet's bounding box.
+
+    Returns ``(facet, px, py)``, three int arrays of the same length.
+    """
+    low = np.floor(polygons.min(axis=1)).astype(int) - pad
+    high = np.ceil(polygons.max(axis=1)).astype(int) + pad
+    low = np.clip(low, 0, [width, height])
+    high = np.clip(high, 0, [width, height])
+    span = np.maximum(high - low, 0)
+    counts = span[:, 0] * span[:, 1]
+    facet = np.repeat(np.arange(len(polygons)), counts)
+    offset = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    px = low[facet, 0] + offset % np.maximum(span[facet, 0], 1)
+    py = low[facet, 1] + offset // np.maximum(span[facet, 0], 1)
+    return facet, px, py
+
+
+def edge_values(polygons, facet, points):
+    """Edge functions ``(m, k)`` of each point against its facet's edges, >= 0 inside."""
+    start = polygons[facet]
+    end = np.roll(polygons, -1, axis=1)[facet]
+    sign = np.sign(signed_area2(polygons))[facet]
+    edge = end - start
+    rel = points[:, None, :] - start
+    return sign[:, None] * (edge[..., 0] * rel[..., 1] - edge[..., 1] * rel[..., 0])
+
+
+def erode(mask, steps=1):
+    """Binary erosion by the 3 x 3 square, ``steps`` times (edges count as outside)."""
+    for _ in range(steps):
+        padded = np.pad(mask, 1, constant_values=False)
+        out = np.ones_like(mask)
+        for dy in range(3):
+            for dx in range(3):
+                out &= padded[dy:dy + mask.shape[0], dx:dx + mask.shape[1]]
+        mask = out
+    return mask
+
+
+def zbuffer(polygons, depths, width, height, factor=4):
+    """Nearest facet at each of ``factor`` x ``factor`` samples per pixel.
+
+    Parameters
+    ----------
+    polygons : (n, k, 2) float, screen px (convex, planar facets)
+    depths : (n, k) float, depth of each corner (larger = farther)
+
+    Returns ``(h * factor, w * factor) int``: facet index, -1 for none.
+    Depth is interpolated on each facet's plane, an affine function of the
+    screen position under the parallel projection; equal depths keep the
+    lower index.
+    """
+    big = polygons * factor
+    w, h = width * factor, height * factor
+    best = np.full(h * w, np.inf)
+    winner = np.full(h * w, -1, dtype=np.int64)
+    plane = depth_planes(big, depths)
+    for chunk in np.array_split(np.arange(len(big)), max(1, len(big) // 3000)):
+        part = big[chunk]
+        facet, px, py = pixel_candidates(part, w, h)
+        points = np.stack([px + 0.5, py + 0.5], axis=1)
+        inside = np.all(edge_values(part, facet, points) >= 0, axis=1)
+        index, px, py = chunk[facet[inside]], px[inside], py[inside]
+        depth = plane[index, 0] * (px + 0.5) + plane[index, 1] * (py + 0.5) + plane[index, 2]
+        flat = py * w + px
+        order = np.lexsort((index, depth, flat))
+        flat, depth, index = flat[order], depth[order], index[order]
+        first = np.r_[True, flat[1:] != flat[:-1]]
+        flat, depth, index = flat[first], depth[first], index[first]
+        better = depth < best[flat]
+        best[flat[better]] = depth[better]
+        winner[flat[better]] = index[better]
+    return winner.reshape(h, w)
+
+
+def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
+    """Pixels whose colour is not that of the nearest facet, away from edges.
+
+    The facets are the render's own visible ones (:func:`draw_list`).
+    A pixel counts when all its ``factor**2`` samples see the same facet and
+    its 8 neighbours do too (the 1 px band around edges is left out); it is
+    wrong when its cairosvg colour differs from that facet's colour by more
+    than 2 levels in some channel. Returns ``(wrong, checked)``.
+    """
+    screen, rgb, _, depth = draw_list(scene)
+    width, height = scene.canvas.width * scale, scene.canvas.height * scale
+    winner = zbuffer(screen * scale, depth, width, height, factor)
+    blocks = winner.reshape(height, factor, width, factor)
+    first = blocks[:, 0, :, 0]
+    uniform = np.all(blocks == first[:, None, :, None], axis=(1, 3)) & (first >= 0)
+    same_as_neighbours = uniform.copy()
+    padded = np.pad(first, 1, constant_values=-2)
+    for dy in range(3):
+        for dx in range(3):
+            same_as_neighbours &= padded[dy:dy + height, dx:dx + width] == first
+    checked = erode(uniform, 1) & same_as_neighbours
+    raster = rasterize(render(scene), scale=scale)[..., :3].astype(int)
+    expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
+    wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
+    return int(wrong.sum()), int(checked.sum())

@@ -1,0 +1,150 @@
+"""Pairs of facets whose projections overlap: the candidates every exact stage works from.
+
+Candidates are the pairs whose bounding boxes share a cell of a uniform
+grid of *cells* (about twice a typical facet's size; not to be confused
+with the SVG's integer coordinate units or a shape's tessellation), or,
+where boxes differ too much in size for cells, a sweep over x intervals;
+each candidate is settled by the separating-axis test.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Candidate pairs examined at most by :func:`overlap_pairs`; beyond that it
+#: gives up (the exact order then falls back to the painter's).
+PAIR_BUDGET = 8_000_000
+#: Candidate pairs tested at a time (the separating-axis test needs about
+#: 300 bytes a pair).
+CHUNK = 250_000
+
+
+def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
+    """Pairs of facets whose projections overlap, ``(a, b)`` index arrays.
+
+    Parameters
+    ----------
+    screen : (n, k, 2) float or int
+        Projected facets (convex, or taken by their convex hull).
+    slack : float
+        Overlaps thinner than this (screen units) are contacts, not overlaps:
+        neighbours sharing an edge never count.
+
+    Candidates are the pairs whose bounding boxes overlap, found through a
+    uniform grid of cells about twice a typical facet's size (each facet
+    listed in every cell its box meets; a pair counted in the first cell the
+    two boxes share), or, where the boxes differ too much in size for the
+    grid, a sweep over x intervals. Each is settled by the separating-axis
+    test on both facets' edge normals: exact for convex facets, conservative
+    otherwise. Returns ``(a, b)`` with ``a < b``, sorted, or ``None`` when
+    more than :data:`PAIR_BUDGET` candidates would be examined.
+    """
+    n = len(screen)
+    empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    if n < 2:
+        return empty
+    points = screen.astype(np.float64)
+    low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
+    candidates = cell_candidates(low, high, slack)
+    if candidates is None:
+        candidates = sweep_candidates(low, high, slack)
+    if candidates is None:
+        return None
+    kept_a, kept_b = [], []
+    for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
+        a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]
+        near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
+        a, b = a[near], b[near]
+        together = ~separated(points[a], points[b], slack) & ~separated(points[b], points[a], slack)
+        kept_a.append(a[together])
+        kept_b.append(b[together])
+    if not kept_a:
+        return empty
+    a, b = np.concatenate(kept_a), np.concatenate(kept_b)
+    first, second = np.minimum(a, b), np.maximum(a, b)
+    order = np.lexsort((second, first))
+    return first[order], second[order]
+
+
+def cell_candidates(low, high, slack):
+    """Pairs of boxes sharing a grid cell, each pair once; ``None`` if no grid stays in the budget.
+
+    Cells of twice the median box size, or, where boxes crowd (facets seen
+    nearly edge-on), the same or half of it: the first within the budget.
+    """
+    extent = float(np.median(np.maximum(high - low, 0).max(axis=1)))
+    for size in (2.0, 1.0, 0.5):
+        found = _cell_pairs(low, high, slack, size * max(extent, slack, 1e-300))
+        if found is not None:
+            return found
+    return None
+
+
+def _cell_pairs(low, high, slack, cell):
+    """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget."""
+    n = len(low)
+    first, last = np.floor(low / cell), np.floor((high - slack) / cell)
+    if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
+        return None                             # a grid that large is no help
+    first = first.astype(np.int64)
+    last = np.maximum(last.astype(np.int64), first)
+    across = last - first + 1                                    # (n, 2) cells per axis
+    per_facet = across[:, 0] * across[:, 1]
+    records = int(per_facet.sum())
+    if records > PAIR_BUDGET:
+        return None                             # (the sweep then counts its own candidates)
+    owner = np.repeat(np.arange(n), per_facet)
+    local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
+    cx = first[owner, 0] + local % across[owner, 0]
+    cy = first[owner, 1] + local // across[owner, 0]
+    # one integer key per cell, in sorted order
+    cx -= cx.min()
+    cy -= cy.min()
+    key = cy * (int(cx.max()) + 1) + cx
+    order = np.argsort(key, kind="stable")
+    key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    size = np.diff(np.r_[starts, records])
+    end = np.repeat(starts + size, size)                        # each record's group end
+    later = end - np.arange(records) - 1                        # records after it in its cell
+    total = int(later.sum())
+    if total > PAIR_BUDGET:
+        return None
+    i = np.repeat(np.arange(records), later)
+    j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
+    a, b = owner[i], owner[j]
+    # a pair meets in several cells: keep the first one its boxes share
+    shared_x = np.maximum(first[a, 0], first[b, 0]) - first[:, 0].min()
+    shared_y = np.maximum(first[a, 1], first[b, 1]) - first[:, 1].min()
+    once = (cx[i] == shared_x) & (cy[i] == shared_y)
+    return a[once], b[once]
+
+
+def sweep_candidates(low, high, slack):
+    """Pairs of boxes overlapping in x (a sweep), ``None`` over the budget."""
+    n = len(low)
+    order = np.argsort(low[:, 0], kind="stable")
+    sorted_low = low[order, 0]
+    # For each facet (in x order), the later facets whose x interval starts
+    # before this one's ends.
+    reach = np.searchsorted(sorted_low, high[order, 0] - slack, side="left")
+    counts = np.maximum(reach - np.arange(n) - 1, 0)
+    total = int(counts.sum())
+    if total > PAIR_BUDGET:
+        return None
+    first = np.repeat(np.arange(n), counts)
+    second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))
+    return order[first], order[second]
+
+
+def separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:
+    """Pairs split by an edge normal of ``first``: (m,) bool."""
+    edges = np.roll(first, -1, axis=1) - first                   # (m, k, 2)
+    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
+    length = np.linalg.norm(normals, axis=-1)
+    usable = length > 0
+    normals = normals / np.where(usable, length, 1.0)[..., None]
+    own = np.einsum("mkd,mjd->mkj", normals, first)               # (m, edges, corners)
+    other = np.einsum("mkd,mjd->mkj", normals, second)
+    apart = (own.max(axis=2) <= other.min(axis=2) + slack) | (other.max(axis=2) <= own.min(axis=2) + slack)
+    return np.any(apart & usable, axis=1)
