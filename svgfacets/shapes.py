@@ -15,6 +15,7 @@ from functools import cached_property
 import numpy as np
 
 from . import colors
+from .expression import as_function, evaluate_finite
 from .geometry import place
 from .validate import MAX_MAGNITUDE, SceneError, boolean, check_budget, choice, number, unknown_keys, vector
 
@@ -562,12 +563,10 @@ def _params(value, key: str = "params") -> dict:
 
 def _function(spec, variables, params, key):
     """A vectorised function of ``variables`` from a whitelisted expression or a callable."""
-    from .expression import as_function
     return as_function(spec, variables, params, key)
 
 
 def _heights(function, key, variables, arrays):
-    from .expression import evaluate_finite
     return evaluate_finite(function, key, **dict(zip(variables, arrays)))
 
 

@@ -36,7 +36,10 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from defusedxml.ElementTree import iterparse
 
+from ..colors import parse_color
+from ..writer import write_atomic
 from .raster import rasterize
 
 #: A pixel belongs to a silhouette when it differs from the background by
@@ -216,7 +219,6 @@ def masks(rgba, background=None) -> np.ndarray:
 def background_rgba(background) -> np.ndarray:
     """A background colour as ``(4,) uint8`` RGBA (opaque unless given an alpha)."""
     if isinstance(background, str):
-        from ..colors import parse_color
         try:
             rgb = parse_color(background, "background")
         except ValueError as error:
@@ -448,9 +450,6 @@ def _svg_bytes(data: bytes, name: str) -> bytes:
     """
     if not data.strip():
         raise ImageError(f"{name}: is empty, not an SVG file")
-    import io
-
-    from defusedxml.ElementTree import iterparse
     try:
         for _, element in iterparse(io.BytesIO(data), events=("start",)):
             tag = str(element.tag).rsplit("}", 1)[-1]
@@ -535,7 +534,6 @@ def encode_png(rgba) -> bytes:
 
 def write_png(path, rgba) -> Path:
     """Write ``rgba`` as a PNG file, atomically (:func:`svgfacets.writer.write_atomic`)."""
-    from ..writer import write_atomic
     target = Path(path)
     write_atomic(target, encode_png(rgba))
     return target
