@@ -539,54 +539,78 @@ class Box(Shape):
 class Mesh(Shape):
     """Any mesh: ``vertices`` (V, 3) and ``faces``, lists of vertex indices.
 
-    Faces run counter-clockwise seen from outside and must be planar and
-    convex; a face of more than 4 corners is cut into a fan. ``closed =
-    true`` culls back faces; an open mesh is two-sided. A closed mesh whose
-    every vertex lies behind every face's plane is convex and needs no order.
+    Faces run counter-clockwise seen from outside; they may have any number
+    of corners. Triangles, and planar convex faces (a quad, or a fan of quads
+    for more corners), are drawn as they are; a face that is not planar or
+    not convex is cut into triangles by ear clipping (``split_faces`` counts
+    them). ``closed = true`` culls back faces; an open mesh is two-sided.
+    ``closed = "auto"`` merges coincident vertices (within 1e-9 of the mesh
+    size) and finds out: closed when every edge is shared by exactly two
+    faces and the faces can be wound consistently; faces wound the wrong way
+    are then flipped (``flipped_faces``) so that each part has positive
+    volume, and a surface that cannot be oriented is two-sided. The answer
+    replaces ``"auto"`` (``closed`` is then true or false, and ``vertices``
+    and ``faces`` are the merged, re-wound ones). A closed mesh whose every
+    vertex lies behind every face's plane is convex and needs no order.
     """
 
     vertices: object = ()
     faces: object = ()
-    closed: bool = True
+    closed: object = True
 
     def __post_init__(self):
+        from . import meshtools
         self._check_common()
-        vertices = np.asarray(self.vertices, dtype=float) if len(self.vertices) else np.zeros((0, 3))
+        try:
+            vertices = np.asarray(self.vertices, dtype=float) if len(self.vertices) else np.zeros((0, 3))
+        except (TypeError, ValueError):
+            raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points") from None
         if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) < 3:
             raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points")
         if not np.all(np.isfinite(vertices)):
             raise SceneError("vertices", "must be finite numbers")
         if np.abs(vertices).max() > MAX_MAGNITUDE:
             raise SceneError("vertices", f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}")
-        faces = []
-        for i, face in enumerate(self.faces):
-            if isinstance(face, (str, bytes)) or not hasattr(face, "__len__") or len(face) < 3:
-                raise SceneError(f"faces[{i}]", "must list at least 3 vertex indices")
-            indices = [number(v, f"faces[{i}][{j}]", low=0, high=len(vertices) - 1, integer=True)
-                       for j, v in enumerate(face)]
-            faces.append(tuple(indices))
-        if not faces:
-            raise SceneError("faces", "must list at least one face")
-        if not isinstance(self.closed, bool):
-            raise SceneError("closed", f"must be true or false, got {self.closed!r}")
+        flat, lengths = meshtools.parse_faces(self.faces, len(vertices))
+        if not (isinstance(self.closed, bool) or self.closed == "auto"):
+            raise SceneError("closed", f"must be true, false or \"auto\", got {self.closed!r}")
+        check_budget("faces", len(lengths))
+        flipped = 0
+        if self.closed == "auto":
+            vertices, flat, lengths = meshtools.merge_vertices(vertices, flat, lengths)
+            if not len(lengths):
+                raise SceneError("faces", "every face has fewer than 3 distinct corners")
+            closed, flat, flipped = meshtools.orient(vertices, flat, lengths)
+            self._set("closed", closed)
+        pieces, split = meshtools.pieces(vertices, flat, lengths)
+        check_budget("faces", len(pieces))
         self._set("vertices", tuple(map(tuple, vertices.tolist())))
-        self._set("faces", tuple(faces))
-        check_budget("faces", self.facet_count())
+        self._set("faces", meshtools.to_tuples(flat, lengths))
+        self._set("_points", vertices)
+        self._set("_pieces", pieces)
+        self._set("split_faces", split)
+        self._set("flipped_faces", flipped)
 
     def facet_count(self) -> int:
-        return sum((len(f) - 1) // 2 for f in self.faces)
+        return len(self._pieces)
 
     def extent(self) -> float:
-        return float(np.abs(np.asarray(self.vertices)).max())
+        return float(np.abs(self._points).max())
+
+    def notes(self) -> str:
+        """What was done to the faces, for ``svgfacets render -v``."""
+        return (f"{len(self.faces):,} faces, {len(self._pieces):,} facets, "
+                f"{'closed' if self.closed else 'open (two-sided)'}, "
+                f"{self.split_faces:,} split into triangles, {self.flipped_faces:,} flipped")
 
     @cached_property
     def convex(self) -> bool:
         # Computed once per mesh: the renderer asks several times a render.
-        if not self.closed or len(self.faces) * len(self.vertices) > 1_000_000:
+        if not self.closed or len(self._pieces) * len(self._points) > 1_000_000:
             return False
         corners = self.corners() - np.asarray(self.center)
         normals = np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
-        points = np.asarray(self.vertices)
+        points = self._points
         if any(self.rotate):
             from .geometry import rotation
             points = points @ rotation(self.rotate).T
@@ -594,24 +618,57 @@ class Mesh(Shape):
         return bool(np.all(heights <= 1e-9 * self.extent() * np.linalg.norm(normals, axis=1)[:, None]))
 
     def corners(self) -> np.ndarray:
-        vertices = np.asarray(self.vertices)
-        quads = []
-        for face in self.faces:
-            # A fan of quads (a last triangle repeats its corner) covers the face.
-            k = 1
-            while k < len(face) - 1:
-                piece = [face[0], *face[k:k + 3]]
-                quads.append(piece + [piece[-1]] * (4 - len(piece)))
-                k += 2 if len(face) - k > 2 else 1
-        corners = vertices[np.asarray(quads)]
-        return place(corners.copy(), self.center, self.rotate)
+        return place(self._points[self._pieces], self.center, self.rotate)
 
 
-def mesh(vertices, faces, **params) -> Mesh:
-    """A mesh from numpy arrays or lists: ``vertices`` (V, 3), ``faces`` index lists."""
-    vertices = np.asarray(vertices, dtype=float)
-    faces = [list(map(int, f)) for f in np.asarray(faces, dtype=object)] if not isinstance(faces, list) else faces
-    return Mesh(vertices=vertices.tolist(), faces=faces, **params)
+def mesh(vertices, faces=None, **params) -> Mesh:
+    """A mesh from numpy arrays or lists, a mesh object, or a mesh file.
+
+    ``mesh(vertices, faces)``: ``vertices`` (V, 3), ``faces`` an integer
+    array (any integer dtype) or a list of index lists of any lengths.
+    ``mesh(obj)``: an object with ``vertices`` and ``faces`` (a
+    ``trimesh.Trimesh``) or ``points`` and ``cells`` (a ``meshio.Mesh``:
+    its triangle, quad and polygon cells). ``mesh("part.stl")``: a file read
+    through trimesh (:func:`svgfacets.meshfile.load_mesh`), ``closed =
+    "auto"`` unless given.
+    """
+    if faces is None:
+        import os
+        if isinstance(vertices, (str, os.PathLike)):
+            from .meshfile import load_mesh
+            vertices, faces = load_mesh(vertices)
+            params.setdefault("closed", "auto")
+        else:
+            vertices, faces = _mesh_object(vertices)
+    try:
+        vertices = np.asarray(vertices, dtype=float)
+    except (TypeError, ValueError):
+        raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points") from None
+    return Mesh(vertices=vertices, faces=faces, **params)
+
+
+def _mesh_object(obj):
+    """``(vertices, faces)`` of a trimesh-like or meshio-like object."""
+    if hasattr(obj, "vertices") and hasattr(obj, "faces"):
+        return np.asarray(obj.vertices, dtype=float), np.asarray(obj.faces)
+    if hasattr(obj, "points") and hasattr(obj, "cells"):
+        cells = obj.cells
+        blocks = cells.items() if isinstance(cells, dict) else ((getattr(b, "type", ""), b.data) for b in cells)
+        faces = []
+        for kind, data in blocks:
+            if kind in ("triangle", "quad") or str(kind).startswith("polygon"):
+                data = np.asarray(data) if not isinstance(data, list) else data
+                faces.extend(data if isinstance(data, list) else list(data))
+        if not faces:
+            raise SceneError("faces", "the mesh object has no triangle, quad or polygon cells")
+        points = np.asarray(obj.points, dtype=float)
+        if points.ndim == 2 and points.shape[1] == 2:         # meshio keeps 2D points as (n, 2)
+            points = np.column_stack([points, np.zeros(len(points))])
+        if len({len(f) for f in faces}) == 1:
+            faces = np.asarray(faces)
+        return points, faces
+    raise SceneError("vertices", "must be vertices and faces, or a mesh object with vertices and faces "
+                                 f"(trimesh) or points and cells (meshio), got {type(obj).__name__}")
 
 
 def box(**params) -> Box:
