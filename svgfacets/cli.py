@@ -119,7 +119,11 @@ def render_command(args) -> int:
     to_stdout = args.output == "-"
     if not to_stdout:
         check_output(args.output)
-    scene = load_scene(args.scene) if args.scene else seed_scene()
+    from .meshfile import is_mesh_file, mesh_scene
+    if args.scene and is_mesh_file(args.scene):
+        scene = mesh_scene(args.scene)       # a model straight from its file, on a default scene
+    else:
+        scene = load_scene(args.scene) if args.scene else seed_scene()
     stats = Stats()
     started = time.perf_counter()
     try:
@@ -133,6 +137,9 @@ def render_command(args) -> int:
               f"{stats.culled} culled, {stats.hidden} hidden, {stats.drawn} drawn in {stats.paths} paths; "
               f"order: {stats.order}; {len(text.encode()):,} bytes of SVG; "
               f"{time.perf_counter() - started:.3f} s", file=sys.stderr)
+        for i, shape in enumerate(scene.shapes):
+            if hasattr(shape, "notes"):
+                print(f"svgfacets: shape[{i}] mesh: {shape.notes()}", file=sys.stderr)
     return 0
 
 

@@ -221,8 +221,37 @@ def load_scene(path) -> Scene:
     return scene_from_dict(data, name)
 
 
+def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
+    """A mesh entry's ``file`` (relative to the scene file's folder) read into vertices and faces."""
+    from pathlib import Path
+
+    from .meshfile import load_mesh
+    params = dict(params)
+    name = params.pop("file")
+    if not isinstance(name, str) or not name:
+        raise SceneError(f"{where}.file", f"must be the name of a mesh file, got {name!r}")
+    for key in ("vertices", "faces"):
+        if key in params:
+            raise SceneError(f"{where}.{key}", "cannot be given with file (the file holds the mesh)")
+    path = Path(name)
+    if not path.is_absolute() and scene_file is not None:
+        path = Path(scene_file).parent / path
+    try:
+        params["vertices"], params["faces"] = load_mesh(path)
+    except SceneError as error:
+        raise SceneError(f"{where}.file", f"{name}: {error.message}") from None
+    params.setdefault("closed", "auto")
+    return params
+
+
 def scene_from_dict(data: dict, file: str | None = None) -> Scene:
-    """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries)."""
+    """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries).
+
+    A ``kind = "mesh"`` entry may name a ``file`` (.obj .stl .ply .off .glb)
+    instead of ``vertices`` and ``faces``: relative to the folder of ``file``
+    (the scene file), or to the working directory without one; its
+    ``closed`` is ``"auto"`` unless given.
+    """
     try:
         unknown_keys(data, list(TABLES) + ["shape", "order", "animation"], "")
         parts = {}
@@ -250,6 +279,8 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
             if kind is None:
                 raise SceneError(f"{where}.kind", f"is missing (one of {', '.join(map(repr, KINDS))})")
             choice(kind, f"{where}.kind", tuple(KINDS))
+            if kind == "mesh" and "file" in params:
+                params = _mesh_from_file(params, file, where)
             try:
                 shapes.append(make(kind, params))
             except SceneError as error:

@@ -1,0 +1,90 @@
+"""Meshes read from files (.obj .stl .ply .off .glb) through trimesh, and a
+default scene for one (``svgfacets render model.obj``).
+
+trimesh is an optional dependency (``pip install 'svgfacets[mesh]'``),
+imported only when a file is read.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .validate import SceneError
+
+#: The file formats read, by extension.
+MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb")
+#: Formats whose convention puts +y up (the scene's up is +z): turned upright.
+Y_UP = (".obj", ".glb")
+
+
+def is_mesh_file(path) -> bool:
+    return Path(str(path)).suffix.lower() in MESH_SUFFIXES
+
+
+def load_mesh(path) -> tuple[np.ndarray, np.ndarray]:
+    """``(vertices (n, 3) float64, faces (m, 3) int64)`` of a mesh file.
+
+    Any problem (unknown extension, missing, empty or broken file, trimesh
+    not installed) raises one :class:`SceneError` line with the key ``file``
+    and the file's name. trimesh gives triangles for every format (it
+    triangulates quads and polygons as it reads them).
+    """
+    name = str(path)
+    suffix = Path(name).suffix.lower()
+    if suffix not in MESH_SUFFIXES:
+        raise SceneError("file", f"must be a mesh file ({', '.join(MESH_SUFFIXES)}), "
+                                 f"got the extension {suffix or '(none)'!r}", name)
+    if not Path(name).exists():
+        raise SceneError("file", "does not exist", name)
+    if not Path(name).is_file():
+        raise SceneError("file", "is not a file", name)
+    try:
+        import trimesh
+    except ImportError:
+        raise SceneError("file", f"reading {suffix} files needs trimesh: pip install 'svgfacets[mesh]'",
+                         name) from None
+    try:
+        loaded = trimesh.load(name, force="mesh", process=False)
+        vertices = np.asarray(getattr(loaded, "vertices", ()), dtype=np.float64).reshape(-1, 3)
+        faces = np.asarray(getattr(loaded, "faces", ()), dtype=np.int64)
+    except OSError as error:
+        raise SceneError("file", f"cannot be read ({error.strerror or error})", name) from None
+    except Exception as error:          # a parser's failure on a broken file: any exception type
+        detail = str(error).strip().splitlines()[0][:120] if str(error).strip() else type(error).__name__
+        raise SceneError("file", f"is not a readable {suffix} mesh ({detail})", name) from None
+    if faces.ndim != 2 or len(faces) == 0 or len(vertices) < 3:
+        raise SceneError("file", f"holds no faces (is it an empty or broken {suffix} file?)", name)
+    if not np.all(np.isfinite(vertices)):
+        raise SceneError("file", "has vertices that are not finite numbers", name)
+    return vertices, faces
+
+
+def mesh_scene(path):
+    """A scene for one mesh file: the mesh (``closed = "auto"``), the camera
+    fitting it, the default light, and a ground just under it.
+
+    OBJ and glTF put +y up: those meshes are turned (90 degrees about x) so
+    that their up is the scene's +z. The ground lies 2% of the model's size
+    under its lowest point and reaches a tenth of the size beyond its
+    footprint.
+    """
+    from .geometry import rotation
+    from .scene import Canvas, Ground, Scene
+    from .shapes import Mesh
+
+    name = str(path)
+    vertices, faces = load_mesh(name)
+    rotate = (90.0, 0.0, 0.0) if Path(name).suffix.lower() in Y_UP else (0.0, 0.0, 0.0)
+    try:
+        shape = Mesh(vertices=vertices, faces=faces, closed="auto", rotate=rotate)
+    except SceneError as error:
+        raise SceneError("file", f"{error.key}: {error.message}", name) from None
+    placed = vertices @ rotation(rotate).T
+    low, high = placed.min(axis=0), placed.max(axis=0)
+    size = float(np.ptp(placed, axis=0).max()) or 1.0
+    (x0, y0), (x1, y1) = low[:2] - size / 10, high[:2] + size / 10
+    ground = Ground(z=float(low[2] - 0.02 * size), corners=((x1, y1), (x0, y1), (x0, y0), (x1, y0)))
+    return Scene(shapes=(shape,), ground=ground,
+                 canvas=Canvas(title=f"svgfacets: {Path(name).name}"))
