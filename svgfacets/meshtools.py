@@ -210,17 +210,37 @@ def merge_vertices(vertices, flat, lengths):
     """Coincident vertices (within ``MERGE`` of the mesh size) merged; faces that
     collapse lose their repeated corners, and faces left with fewer than 3 are dropped.
 
-    Returns ``(vertices, flat, lengths)``; the kept vertices stay in their first order.
+    Points are snapped to cells of twice the tolerance on eight grids, each
+    shifted by half a cell along some of the axes: two points within the
+    tolerance along every axis share a cell on at least one of them (the
+    gap between two points crosses at most one of a cell edge and its
+    half-shifted twin). Points sharing a cell take the least index among
+    them, repeated until nothing changes. Returns ``(vertices, flat,
+    lengths)``; the kept vertices stay in their first order.
     """
     low = vertices.min(axis=0)
     size = float(np.ptp(vertices, axis=0).max()) or 1.0
-    keys = np.rint((vertices - low) / (MERGE * size)).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    order = np.argsort(first)
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    merged = vertices[first[order]]
-    flat = rank[inverse.ravel()][flat]
+    scaled = (vertices - low) / (2 * MERGE * size)
+    n = len(vertices)
+    grids = []
+    for shift in itertools.product((0.0, 0.5), repeat=3):
+        _, cell = np.unique(np.floor(scaled + shift).astype(np.int64), axis=0, return_inverse=True)
+        grids.append(cell.ravel())
+    label = np.arange(n)
+    while True:
+        new = label
+        for cell in grids:
+            least = np.full(int(cell.max()) + 1, n)
+            np.minimum.at(least, cell, new)
+            new = np.minimum(new, least[cell])
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    keep_vertex = label == np.arange(n)
+    rank = np.cumsum(keep_vertex) - 1
+    merged = vertices[keep_vertex]
+    flat = rank[label][flat]
     following = flat[_next(lengths)]
     keep = flat != following
     new_lengths = np.add.reduceat(keep, offsets_of(lengths)) if len(flat) else lengths
