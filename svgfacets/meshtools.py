@@ -87,7 +87,7 @@ def _refuse(value, k, lengths, vertex_count):
 def to_tuples(flat, lengths) -> tuple:
     """Faces as a tuple of tuples (the frozen dataclass field)."""
     if len(lengths) and np.all(lengths == lengths[0]):
-        return tuple(map(tuple, flat.reshape(len(lengths), int(lengths[0])).tolist()))
+        return tuple(zip(*flat.reshape(len(lengths), int(lengths[0])).T.tolist()))
     return tuple(tuple(part.tolist()) for part in np.split(flat, np.cumsum(lengths)[:-1]))
 
 
@@ -224,8 +224,7 @@ def merge_vertices(vertices, flat, lengths):
     n = len(vertices)
     grids = []
     for shift in itertools.product((0.0, 0.5), repeat=3):
-        _, cell = np.unique(np.floor(scaled + shift).astype(np.int64), axis=0, return_inverse=True)
-        grids.append(cell.ravel())
+        grids.append(_rows(np.floor(scaled + shift).astype(np.int64)))
     label = np.arange(n)
     while True:
         new = label
@@ -250,6 +249,39 @@ def merge_vertices(vertices, flat, lengths):
     return merged, flat[keep], new_lengths[alive]
 
 
+def components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Connected components of n nodes joined by the edges ``a[i] - b[i]``: each
+    node's label is the least node of its component.
+
+    Hooking and pointer jumping (Shiloach-Vishkin style): every round hooks
+    each tree's root onto the least root it touches, then jumps pointers to
+    the roots; a few rounds, each a pass over the edges.
+    """
+    label = np.arange(n)
+    while True:
+        la, lb = label[a], label[b]
+        high, low = np.maximum(la, lb), np.minimum(la, lb)
+        join = high != low
+        if not join.any():
+            return label
+        np.minimum.at(label, high[join], low[join])
+        while True:
+            jumped = label[label]
+            if np.array_equal(jumped, label):
+                break
+            label = jumped
+
+
+def _rows(keys: np.ndarray) -> np.ndarray:
+    """A group number per row of an integer array, equal rows alike (a lexsort: faster than unique(axis=0))."""
+    order = np.lexsort(keys.T[::-1])
+    ordered = keys[order]
+    starts = np.concatenate([[True], np.any(ordered[1:] != ordered[:-1], axis=1)])
+    group = np.empty(len(keys), np.int64)
+    group[order] = np.cumsum(starts) - 1
+    return group
+
+
 def _next(lengths):
     """For each position of ``flat``, the position of the next corner of its face (cyclic)."""
     offsets = offsets_of(lengths)
@@ -265,7 +297,7 @@ def orient(vertices, flat, lengths) -> tuple[bool, np.ndarray, int]:
     Closed: every edge is shared by exactly two faces, and the faces can be
     wound so that each shared edge is traversed once each way (orientable).
     Then faces are flipped (over the face adjacency, every component at once:
-    connected components by min-label propagation, parities by a breadth-first
+    connected components by hooking and pointer jumping, parities by a breadth-first
     sweep from each component's least face) so that each component has positive
     signed volume. Returns ``(closed, flat, flipped)``; an open or non-orientable
     surface keeps its faces.
@@ -286,32 +318,27 @@ def orient(vertices, flat, lengths) -> tuple[bool, np.ndarray, int]:
     if np.any((fa == fb) & same):
         return False, flat, 0
     n = len(lengths)
-    # connected components: every face takes the least face index it reaches
-    label = np.arange(n)
-    while True:
-        low = np.minimum(label[fa], label[fb])
-        new = label.copy()
-        np.minimum.at(new, fa, low)
-        np.minimum.at(new, fb, low)
-        new = new[new]
-        if np.array_equal(new, label):
-            break
-        label = new
-    # parities: breadth-first from each component's least face, all components at once
+    label = components(n, fa, fb)
+    # parities: breadth-first from each component's least face, all components at
+    # once; each step looks only at the edges of the faces reached by the last one
     parity = np.full(n, -1, np.int64)
-    roots = label == np.arange(n)
-    parity[roots] = 0
-    source, target = np.concatenate([fa, fb]), np.concatenate([fb, fa])
-    flip_across = np.concatenate([same, same]).astype(np.int64)
-    fresh = roots.copy()
-    while True:
-        step = fresh[source] & (parity[target] < 0)
-        if not step.any():
-            break
-        reached = target[step]
-        parity[reached] = parity[source[step]] ^ flip_across[step]
-        fresh = np.zeros(n, bool)
-        fresh[reached] = True
+    frontier = np.flatnonzero(label == np.arange(n))
+    parity[frontier] = 0
+    source = np.concatenate([fa, fb])
+    order = np.argsort(source, kind="stable")
+    target = np.concatenate([fb, fa])[order]
+    flip_across = np.concatenate([same, same]).astype(np.int64)[order]
+    first_edge = np.searchsorted(source[order], np.arange(n + 1))
+    degree = np.diff(first_edge)
+    while len(frontier):
+        counts = degree[frontier]
+        ends = np.cumsum(counts)
+        edge = np.repeat(first_edge[frontier] - (ends - counts), counts) + np.arange(int(ends[-1]) if len(ends) else 0)
+        reached = target[edge]
+        new = parity[reached] < 0
+        reached, edge = reached[new], edge[new]
+        parity[reached] = parity[np.repeat(frontier, counts)[new]] ^ flip_across[edge]
+        frontier = np.unique(reached)
     if np.any((parity[fa] ^ parity[fb]) != same):
         return False, flat, 0                      # non-orientable: two-sided
     # signed volume per component, with the parities applied (a flip negates a face's share)

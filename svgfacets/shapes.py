@@ -584,7 +584,7 @@ class Mesh(Shape):
             self._set("closed", closed)
         pieces, split = meshtools.pieces(vertices, flat, lengths)
         check_budget("faces", len(pieces))
-        self._set("vertices", tuple(map(tuple, vertices.tolist())))
+        self._set("vertices", tuple(zip(*vertices.T.tolist())))
         self._set("faces", meshtools.to_tuples(flat, lengths))
         self._set("_points", vertices)
         self._set("_pieces", pieces)
