@@ -67,6 +67,26 @@ def test_every_format_reads_back_the_same_closed_surface(sphere, suffix, tmp_pat
     assert "<path" in svgfacets.render(small(shape))
 
 
+def test_off_files_keep_their_quads_and_polygons(tmp_path):
+    # A unit cube of six quads, and a square pyramid: one quad and four triangles.
+    cube = trimesh.creation.box()
+    corners = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1]])
+    text = ("OFF\n# a pyramid\n5 5 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in corners)
+            + "4 0 3 2 1\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n")
+    (tmp_path / "pyramid.off").write_text(text)
+    vertices, faces = load_mesh(tmp_path / "pyramid.off")
+    assert [len(f) for f in faces] == [4, 3, 3, 3, 3]
+    shape = svgfacets.mesh(tmp_path / "pyramid.off")
+    assert shape.closed and shape.facet_count() == 5 and shape.split_faces == 0
+    assert np.isclose(signed_volume(shape.corners()), 1 / 3)
+    quads = "".join(f"4 {a} {b} {c} {d}\n" for a, b, c, d in
+                    [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]])
+    (tmp_path / "cube.off").write_text("OFF\n8 6 0\n" + "".join(f"{x} {y} {z}\n" for x, y, z in cube.vertices) + quads)
+    box = svgfacets.mesh(tmp_path / "cube.off")
+    assert box.facet_count() == 6 and box.closed and np.isclose(abs(signed_volume(box.corners())), cube.volume)
+    assert np.isclose(signed_volume(box.corners()), 1.0)       # re-wound outwards if the listing was not
+
+
 def test_mesh_objects_trimesh_and_meshio_like(sphere):
     from types import SimpleNamespace
     reference = svgfacets.mesh(sphere.vertices, sphere.faces)
@@ -208,7 +228,8 @@ def test_bad_files_name_the_file_and_the_key(tmp_path, monkeypatch):
     (tmp_path / "junk.ply").write_text("this is not a ply file\n")
     (tmp_path / "lines.obj").write_text("v 0 0 0\nv 1 0 0\n")
     (tmp_path / "part.xyz").write_text("0 0 0\n")
-    for name in ("empty.stl", "junk.ply", "lines.obj", "part.xyz", "missing.off"):
+    (tmp_path / "short.off").write_text("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n4 0 1 2\n")
+    for name in ("empty.stl", "junk.ply", "lines.obj", "part.xyz", "missing.off", "short.off"):
         with pytest.raises(svgfacets.SceneError) as error:
             load_mesh(tmp_path / name)
         assert error.value.key == "file" and error.value.file.endswith(name)
