@@ -1,0 +1,97 @@
+"""Seam pixels of an SVG's cairosvg raster, by the rule of issue 11.
+
+Self-contained (numpy and cairosvg only, nothing from svgfacets' pipeline),
+so that it measures any SVG: svgfacets' own, a peer's, one edited by hand.
+
+The rule: rasterise the SVG as it is (antialiased), and again with
+``shape-rendering="crispEdges"`` set on the root ``<svg>`` element.
+cairosvg maps ``crispEdges`` to ``cairo.ANTIALIAS_NONE`` and the property
+is inherited (``cairosvg/surface.py``: ``SHAPE_ANTIALIAS``; checked in
+``tests/test_seams_meshes.py``: every crisp pixel of two triangles is one
+of their exact colours). With antialiasing off, every pixel takes the
+colour of one polygon, so conflation cannot happen there. A *seam pixel*
+is one whose antialiased colour lies more than ``levels`` levels, in some
+channel, outside the [min, max] of the crisp raster's colours over its
+3 x 3 neighbourhood: an edge pixel honestly mixes the colours next to it,
+so stays within that range; a pixel where the background (or a polygon
+drawn behind) shows through the antialiased shared edge of two polygons
+leaves it.
+
+Transparent pixels are composited over white first (what a page shows).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+#: The issue's threshold (levels of 255).
+SEAM_LEVELS = 32
+#: The stricter count reported alongside.
+FINE_LEVELS = 8
+
+
+def seam_pixels(svg_text, scale: float = 1, levels: float = SEAM_LEVELS):
+    """``(count, mask)``: the seam pixels of ``svg_text`` at ``scale``, ``levels`` levels.
+
+    ``mask`` is an ``(h, w) bool`` array. For the count at several
+    thresholds from one pair of rasters, use :func:`seam_counts`.
+    """
+    smooth, low, high = _rasters(svg_text, scale)
+    mask = _outside(smooth, low, high, levels)
+    return int(mask.sum()), mask
+
+
+def seam_counts(svg_text, scale: float = 1, levels=(SEAM_LEVELS, FINE_LEVELS)) -> dict:
+    """``{levels: count}`` for each threshold, from one pair of rasters (default 32 and 8)."""
+    smooth, low, high = _rasters(svg_text, scale)
+    return {level: int(_outside(smooth, low, high, level).sum()) for level in levels}
+
+
+def crisp(svg_text) -> str:
+    """The same SVG with ``shape-rendering="crispEdges"`` on its root element (antialiasing off).
+
+    An attribute the root already has is replaced.
+    """
+    text = svg_text.decode("utf-8") if isinstance(svg_text, bytes) else svg_text
+    match = re.search(r"<svg\b[^>]*>", text)
+    if match is None:
+        raise ValueError("no <svg> element")
+    tag = re.sub(r'\sshape-rendering\s*=\s*("[^"]*"|\'[^\']*\')', "", match.group(0))
+    tag = tag.replace("<svg", '<svg shape-rendering="crispEdges"', 1)
+    return text[:match.start()] + tag + text[match.end():]
+
+
+def rasterize(svg_text, scale: float = 1) -> np.ndarray:
+    """``(h, w, 3) float``: cairosvg's raster of ``svg_text`` at ``scale``, over white."""
+    from cairosvg.parser import Tree
+    from cairosvg.surface import PNGSurface
+
+    data = svg_text.encode("utf-8") if isinstance(svg_text, str) else bytes(svg_text)
+    surface = PNGSurface(Tree(bytestring=data), None, 96, scale=scale)
+    image = surface.cairo
+    image.flush()
+    h, w, stride = image.get_height(), image.get_width(), image.get_stride()
+    bgra = np.frombuffer(image.get_data(), dtype=np.uint8).reshape(h, stride)[:, :4 * w].reshape(h, w, 4)
+    # Cairo stores premultiplied BGRA: over white is colour + (255 - alpha).
+    premultiplied = bgra[..., [2, 1, 0]].astype(np.float64)
+    alpha = bgra[..., 3:4].astype(np.float64)
+    surface.finish()
+    return premultiplied + (255.0 - alpha)
+
+
+def _rasters(svg_text, scale):
+    """The antialiased raster and the crisp raster's 3 x 3 channel-wise min and max."""
+    smooth = rasterize(svg_text, scale)
+    sharp = rasterize(crisp(svg_text), scale)
+    if sharp.shape != smooth.shape:
+        raise ValueError(f"crisp raster is {sharp.shape}, antialiased {smooth.shape}")
+    h, w = sharp.shape[:2]
+    padded = np.pad(sharp, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    windows = [padded[dy:dy + h, dx:dx + w] for dy in range(3) for dx in range(3)]
+    return smooth, np.minimum.reduce(windows), np.maximum.reduce(windows)
+
+
+def _outside(smooth, low, high, levels):
+    return np.any((smooth < low - levels) | (smooth > high + levels), axis=-1)
