@@ -25,7 +25,7 @@ mean depth), as its users get.
 
 Times are the median of ``--runs`` interleaved rounds (svgfacets, then
 matplotlib, each round) after one warm-up render of each tool. Seams are
-counted on svgfacets' SVG by svgfacets/seams.py (issue 11's rule, 32 and 8
+counted on svgfacets' SVG by svgfacets/measure/seams.py (issue 11's rule, 32 and 8
 levels); wrong pixels by the z-buffer oracle
 (:func:`svgfacets.metrics.wrong_pixels_against_zbuffer`: pixels, away from
 facet edges, whose colour is not the nearest facet's; out of the pixels
@@ -55,7 +55,7 @@ import numpy as np  # noqa: E402
 import svgfacets  # noqa: E402
 from svgfacets.metrics import wrong_pixels_against_zbuffer  # noqa: E402
 from svgfacets.render import Stats, lit_facets  # noqa: E402
-from svgfacets.seams import seam_counts  # noqa: E402
+from svgfacets.measure.seams import seam_counts  # noqa: E402
 
 import meshes  # noqa: E402
 
@@ -226,7 +226,7 @@ def report(rows, top, stages, total, profiled, runs, command) -> str:
         f"svgfacets from this tree, matplotlib {matplotlib.__version__}, cairosvg for the rasters; "
         f"{SIZE} x {SIZE} px; times are the median of {runs} interleaved rounds, ms.",
         "Ratio = matplotlib ms / svgfacets ms (above 1: svgfacets is faster). "
-        "Seams: svgfacets/seams.py (issue 11's rule) at 32 and 8 levels. "
+        "Seams: svgfacets/measure/seams.py (issue 11's rule) at 32 and 8 levels. "
         "Z-buffer: wrong pixels / pixels checked (svgfacets.metrics.wrong_pixels_against_zbuffer).",
         "",
         "| model | triangles | boundary edges | svgfacets ms | matplotlib ms | ratio | svgfacets bytes | "

@@ -22,7 +22,7 @@ written as SVGs of one ``<path>`` per polygon, in that order, in variants:
   under anything: the exact visible map, no underlay;
 * ``visible parts+underlay``: the same, with the underlay.
 
-Seam pixels are counted by svgfacets/seams.py (32 and 8 levels), and the
+Seam pixels are counted by svgfacets/measure/seams.py (32 and 8 levels), and the
 render's own SVG is counted too. If the underlay removes the seams of the
 visible map but not those of the painter's list, the seams come from what
 lies under the visible facets' shared edges: partly hidden polygons.
@@ -47,7 +47,7 @@ import svgfacets  # noqa: E402
 from svgfacets.colors import css_color  # noqa: E402
 from svgfacets.hidden import covered  # noqa: E402
 from svgfacets.render import draw_list  # noqa: E402
-from svgfacets.seams import seam_counts  # noqa: E402
+from svgfacets.measure.seams import seam_counts  # noqa: E402
 
 import meshes  # noqa: E402
 
@@ -142,7 +142,7 @@ def main() -> int:
     keys = list(next(iter(rows.values()))["counts"])
     lines = ["# Seam cause experiment (issue 11)", "",
              "Written by `python benchmarks/seam_cause.py` (its docstring says what each variant is). "
-             "Seam pixels by svgfacets/seams.py, as `32 levels / 8 levels`; tests/meshes.py scenes, 180 px.", "",
+             "Seam pixels by svgfacets/measure/seams.py, as `32 levels / 8 levels`; tests/meshes.py scenes, 180 px.", "",
              "| mesh | polygons | fully hidden | of which hidden.py misses | partly hidden | "
              + " | ".join(keys) + " |",
              "|---|---:|---:|---:|---:|" + "---:|" * len(keys)]

@@ -11,7 +11,8 @@ from pathlib import Path
 
 from . import __version__
 from .render import Stats, render
-from .scene import gallery_scenes, load_scene, seed_scene
+from .meshfile import is_mesh_file
+from .scene import gallery_scenes, load_scene, mesh_scene, seed_scene
 from .validate import SceneError
 from .writer import OutputError, check_output, write_output
 
@@ -110,7 +111,6 @@ def render_command(args) -> int:
     to_stdout = args.output == "-"
     if not to_stdout:
         check_output(args.output)
-    from .meshfile import is_mesh_file, mesh_scene
     if args.scene and is_mesh_file(args.scene):
         scene = mesh_scene(args.scene)       # a model straight from its file, on a default scene
     else:

@@ -101,32 +101,3 @@ def _read_off(name: str):
     if len({len(face) for face in faces}) == 1:
         return vertices, np.asarray(faces, dtype=np.int64)
     return vertices, faces
-
-
-def mesh_scene(path):
-    """A scene for one mesh file: the mesh (``closed = "auto"``), the camera
-    fitting it, the default light, and a ground just under it.
-
-    OBJ and glTF put +y up: those meshes are turned (90 degrees about x) so
-    that their up is the scene's +z. The ground lies 2% of the model's size
-    under its lowest point and reaches a tenth of the size beyond its
-    footprint.
-    """
-    from .geometry import rotation
-    from .scene import Canvas, Ground, Scene
-    from .shapes import Mesh
-
-    name = str(path)
-    vertices, faces = load_mesh(name)
-    rotate = (90.0, 0.0, 0.0) if Path(name).suffix.lower() in Y_UP else (0.0, 0.0, 0.0)
-    try:
-        shape = Mesh(vertices=vertices, faces=faces, closed="auto", rotate=rotate)
-    except SceneError as error:
-        raise SceneError("file", f"{error.key}: {error.message}", name) from None
-    placed = vertices @ rotation(rotate).T
-    low, high = placed.min(axis=0), placed.max(axis=0)
-    size = float(np.ptp(placed, axis=0).max()) or 1.0
-    (x0, y0), (x1, y1) = low[:2] - size / 10, high[:2] + size / 10
-    ground = Ground(z=float(low[2] - 0.02 * size), corners=((x1, y1), (x0, y1), (x0, y0), (x1, y0)))
-    return Scene(shapes=(shape,), ground=ground,
-                 canvas=Canvas(title=f"svgfacets: {Path(name).name}"))

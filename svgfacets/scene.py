@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import colors
-from .shapes import KINDS, Shape, Sphere, make
+from . import colors, meshfile
+from .geometry import rotation
+from .shapes import KINDS, Mesh, Shape, Sphere, make
 from .validate import SceneError, boolean, check_budget, choice, number, text, unknown_keys, vector
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
@@ -250,6 +251,31 @@ def gallery_scenes() -> list[Path]:
     return scenes
 
 
+def mesh_scene(path):
+    """A scene for one mesh file: the mesh (``closed = "auto"``), the camera
+    fitting it, the default light, and a ground just under it.
+
+    OBJ and glTF put +y up: those meshes are turned (90 degrees about x) so
+    that their up is the scene's +z. The ground lies 2% of the model's size
+    under its lowest point and reaches a tenth of the size beyond its
+    footprint.
+    """
+    name = str(path)
+    vertices, faces = meshfile.load_mesh(name)
+    rotate = (90.0, 0.0, 0.0) if Path(name).suffix.lower() in meshfile.Y_UP else (0.0, 0.0, 0.0)
+    try:
+        shape = Mesh(vertices=vertices, faces=faces, closed="auto", rotate=rotate)
+    except SceneError as error:
+        raise SceneError("file", f"{error.key}: {error.message}", name) from None
+    placed = vertices @ rotation(rotate).T
+    low, high = placed.min(axis=0), placed.max(axis=0)
+    size = float(np.ptp(placed, axis=0).max()) or 1.0
+    (x0, y0), (x1, y1) = low[:2] - size / 10, high[:2] + size / 10
+    ground = Ground(z=float(low[2] - 0.02 * size), corners=((x1, y1), (x0, y1), (x0, y0), (x1, y0)))
+    return Scene(shapes=(shape,), ground=ground,
+                 canvas=Canvas(title=f"svgfacets: {Path(name).name}"))
+
+
 TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground}
 
 
@@ -272,9 +298,6 @@ def load_scene(path) -> Scene:
 
 def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
     """A mesh entry's ``file`` (relative to the scene file's folder) read into vertices and faces."""
-    from pathlib import Path
-
-    from .meshfile import load_mesh
     params = dict(params)
     name = params.pop("file")
     if not isinstance(name, str) or not name:
@@ -286,7 +309,7 @@ def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
     if not path.is_absolute() and scene_file is not None:
         path = Path(scene_file).parent / path
     try:
-        params["vertices"], params["faces"] = load_mesh(path)
+        params["vertices"], params["faces"] = meshfile.load_mesh(path)
     except SceneError as error:
         raise SceneError(f"{where}.file", f"{name}: {error.message}") from None
     params.setdefault("closed", "auto")

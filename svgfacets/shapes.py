@@ -9,14 +9,15 @@ that they equal the seed's ``(k + NN + 1) % NNN`` numbering.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, fields, replace
 from functools import cached_property
 
 import numpy as np
 
-from . import colors
+from . import colors, meshfile, meshtools
 from .expression import as_function, evaluate_finite
-from .geometry import place
+from .geometry import place, rotation
 from .validate import MAX_MAGNITUDE, SceneError, boolean, check_budget, choice, number, unknown_keys, vector
 
 STYLES = ("shaded", "wireframe")
@@ -492,7 +493,6 @@ class Mesh(Shape):
     closed: object = True
 
     def __post_init__(self):
-        from . import meshtools
         self._check_common()
         try:
             vertices = np.asarray(self.vertices, dtype=float) if len(self.vertices) else np.zeros((0, 3))
@@ -545,7 +545,6 @@ class Mesh(Shape):
         normals = np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
         points = self._points
         if any(self.rotate):
-            from .geometry import rotation
             points = points @ rotation(self.rotate).T
         heights = np.einsum("fd,vd->fv", normals, points) - np.einsum("fd,fd->f", normals, corners[:, 0])[:, None]
         return bool(np.all(heights <= 1e-9 * self.extent() * np.linalg.norm(normals, axis=1)[:, None]))
@@ -566,10 +565,8 @@ def mesh(vertices, faces=None, **params) -> Mesh:
     "auto"`` unless given.
     """
     if faces is None:
-        import os
         if isinstance(vertices, (str, os.PathLike)):
-            from .meshfile import load_mesh
-            vertices, faces = load_mesh(vertices)
+            vertices, faces = meshfile.load_mesh(vertices)
             params.setdefault("closed", "auto")
         else:
             vertices, faces = _mesh_object(vertices)

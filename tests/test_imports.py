@@ -4,7 +4,7 @@ Read from the source (ast), not from what happens to be imported: every
 ``import`` and ``from ... import`` of a svgfacets module, at module level or
 inside a function. The layers, lowest first::
 
-    base         pure arrays and checks, no scene knowledge
+    base         pure arrays, checks and file reading, no scene knowledge
     description  what a scene is (shapes, scene tables)
     pipeline     the stages that draw a scene
     around       animation, and the measuring package (never imported by the renderer)
@@ -25,7 +25,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
-    "base": {"validate", "geometry", "outline", "colors", "expression"},
+    "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile"},
     "description": {"shapes", "scene"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "ordering",
                  "visibility", "hidden", "shadow", "layers", "svg", "writer", "render"},

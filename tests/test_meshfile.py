@@ -15,7 +15,8 @@ import pytest
 
 import svgfacets
 from svgfacets import cli
-from svgfacets.meshfile import MESH_SUFFIXES, load_mesh, mesh_scene
+from svgfacets.meshfile import MESH_SUFFIXES, load_mesh
+from svgfacets.scene import mesh_scene
 
 trimesh = pytest.importorskip("trimesh")
 

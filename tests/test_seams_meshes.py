@@ -1,4 +1,4 @@
-"""Seams on hard meshes (issue 11), by the rule of svgfacets/seams.py.
+"""Seams on hard meshes (issue 11), by the rule of svgfacets/measure/seams.py.
 
 The rule compares cairosvg's antialiased raster with the same SVG drawn
 with ``shape-rendering="crispEdges"``: a pixel more than 32 levels outside
@@ -12,7 +12,7 @@ import pytest
 
 import svgfacets
 from meshes import SCENES, triangles
-from svgfacets.seams import FINE_LEVELS, SEAM_LEVELS, crisp, rasterize, seam_counts, seam_pixels
+from svgfacets.measure.seams import FINE_LEVELS, SEAM_LEVELS, crisp, over_white as rasterize, seam_counts, seam_pixels
 
 SIZE = 40
 HEAD = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{SIZE}" height="{SIZE}">'

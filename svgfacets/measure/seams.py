@@ -26,6 +26,8 @@ import re
 
 import numpy as np
 
+from .raster import rasterize
+
 #: The issue's threshold (levels of 255).
 SEAM_LEVELS = 32
 #: The stricter count reported alongside.
@@ -63,28 +65,17 @@ def crisp(svg_text) -> str:
     return text[:match.start()] + tag + text[match.end():]
 
 
-def rasterize(svg_text, scale: float = 1) -> np.ndarray:
-    """``(h, w, 3) float``: cairosvg's raster of ``svg_text`` at ``scale``, over white."""
-    from cairosvg.parser import Tree
-    from cairosvg.surface import PNGSurface
-
-    data = svg_text.encode("utf-8") if isinstance(svg_text, str) else bytes(svg_text)
-    surface = PNGSurface(Tree(bytestring=data), None, 96, scale=scale)
-    image = surface.cairo
-    image.flush()
-    h, w, stride = image.get_height(), image.get_width(), image.get_stride()
-    bgra = np.frombuffer(image.get_data(), dtype=np.uint8).reshape(h, stride)[:, :4 * w].reshape(h, w, 4)
-    # Cairo stores premultiplied BGRA: over white is colour + (255 - alpha).
-    premultiplied = bgra[..., [2, 1, 0]].astype(np.float64)
-    alpha = bgra[..., 3:4].astype(np.float64)
-    surface.finish()
-    return premultiplied + (255.0 - alpha)
+def over_white(svg_text, scale: float = 1) -> np.ndarray:
+    """``(h, w, 3) float``: cairosvg's raster of ``svg_text`` at ``scale``, composited over white."""
+    rgba = rasterize(svg_text, scale=scale).astype(np.float64)
+    alpha = rgba[..., 3:4] / 255.0
+    return rgba[..., :3] * alpha + 255.0 * (1.0 - alpha)
 
 
 def _rasters(svg_text, scale):
     """The antialiased raster and the crisp raster's 3 x 3 channel-wise min and max."""
-    smooth = rasterize(svg_text, scale)
-    sharp = rasterize(crisp(svg_text), scale)
+    smooth = over_white(svg_text, scale)
+    sharp = over_white(crisp(svg_text), scale)
     if sharp.shape != smooth.shape:
         raise ValueError(f"crisp raster is {sharp.shape}, antialiased {smooth.shape}")
     h, w = sharp.shape[:2]
