@@ -108,7 +108,7 @@ def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pai
     candidates : (m,) bool
         The polygons that may be reported (others only occlude).
     unit : float
-        Screen units per px (the SVG grid's scale), for :data:`SPECK`.
+        SVG coordinate units per px, for :data:`SPECK`.
     pairs : (a, b) index arrays, a < b, optional
         Pairs that may overlap, when the caller knows them (by default
         :func:`svgfacets.ordering.overlap_pairs`); more are harmless.
@@ -204,8 +204,8 @@ def _inside(points: np.ndarray, occluders: np.ndarray) -> np.ndarray:
     """``(q, p) bool``: each row's points lie in its convex occluder (closed, to rounding)."""
     normal, offset, proper = inward_halfplanes(occluders)
     values = np.einsum("qed,qcd->qec", normal, points) + offset[..., None]
-    scale = np.linalg.norm(normal, axis=-1)[..., None]
-    return np.all((values >= -1e-9 * scale) | ~proper[..., None], axis=1)
+    length = np.linalg.norm(normal, axis=-1)[..., None]
+    return np.all((values >= -1e-9 * length) | ~proper[..., None], axis=1)
 
 
 def _corners_covered(polygons, back, front, m):

@@ -24,7 +24,11 @@ import numpy as np
 
 @dataclass(frozen=True)
 class View:
-    """A resolved camera: unit vectors and the screen mapping (px)."""
+    """A view: the camera resolved into unit vectors and the screen mapping (px).
+
+    ``Camera`` (svgfacets.scene) is what a scene asks for; ``View`` is what
+    the pipeline draws with (``frame.view``).
+    """
 
     eye: np.ndarray      # (3,) unit vector towards the eye
     right: np.ndarray    # (3,)

@@ -121,7 +121,7 @@ class Picture:
 
     width: int
     height: int
-    scale: int                      # viewBox units per px, 10 ** precision
+    units: int                      # viewBox units per px, 10 ** precision
     background: str
     title: str
     description: str
@@ -133,7 +133,7 @@ class Picture:
 
 def to_svg(picture: Picture) -> str:
     """The SVG document as text (deterministic: same picture, same bytes)."""
-    s = picture.scale
+    s = picture.units
     drawing = svgwrite.Drawing(size=(picture.width, picture.height), profile="full", debug=False)
     drawing.viewbox(0, 0, picture.width * s, picture.height * s)
     drawing.set_desc(title=picture.title, desc=picture.description or None)
@@ -188,20 +188,20 @@ def _facets(drawing, layers, silhouette: str, s: int, suffix: str) -> None:
     drawing.add(drawing.use(f"#facets{suffix}", stroke_width="0"))
 
 
-def _attributes(layer: Layer, scale: int) -> dict:
+def _attributes(layer: Layer, units: int) -> dict:
     """A layer's fill and stroke as presentation attributes (svgwrite names)."""
     attributes = {"fill": layer.fill or "none"}
     if layer.stroke:
         attributes["stroke"] = layer.stroke
     if layer.width is not None:
-        attributes["stroke_width"] = number_text(layer.width * scale)
+        attributes["stroke_width"] = number_text(layer.width * units)
         attributes["stroke_linejoin"] = "round"
     return attributes
 
 
-def _paint(layer: Layer, scale: int) -> str:
+def _paint(layer: Layer, units: int) -> str:
     """The same as CSS declarations."""
-    return ";".join(f"{name.replace('_', '-')}:{value}" for name, value in _attributes(layer, scale).items())
+    return ";".join(f"{name.replace('_', '-')}:{value}" for name, value in _attributes(layer, units).items())
 
 
 def number_text(value: float, decimals: int = 3) -> str:

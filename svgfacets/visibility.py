@@ -18,7 +18,7 @@ pairs that actually overlap on screen:
    or of a crossing pair, are split, by a small BSP tree (Fuchs, Kedem and
    Naylor) built over that component alone.
 
-Tolerances are relative to the scene's size (``scale``), so a scene scaled
+Tolerances are relative to the scene's size (``size``), so a scene scaled
 by 1e-6 or 1e6 is ordered the same way.
 """
 
@@ -68,7 +68,7 @@ class Ordered:
 
 
 def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, eye: np.ndarray,
-                depth_of, scale: float) -> Ordered:
+                depth_of, size: float) -> Ordered:
     """Order facets exactly.
 
     Parameters
@@ -83,11 +83,11 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
         Unit vector towards the eye.
     depth_of : callable
         World points ``(..., 3)`` -> depth ``(...)`` (larger = farther).
-    scale : float
+    size : float
         The scene's size, for tolerances.
     """
     n = len(corners)
-    tolerance = RELATIVE_TOLERANCE * scale
+    tolerance = RELATIVE_TOLERANCE * size
     pairs = pairing.overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
     if pairs is None:
         raise TooManyPairs(f"more than {pairing.PAIR_BUDGET:,} candidate pairs of overlapping facets")
@@ -122,7 +122,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
             parents.append(component[0])
             continue
         cyclic += len(component)
-        fragments, owners = _bsp_order(component, corners, normals, eye, tolerance, scale)
+        fragments, owners = _bsp_order(component, corners, normals, eye, tolerance, size)
         split += int(np.sum(np.bincount(owners) > 1))
         pieces.extend(fragments)
         parents.extend(owners)
@@ -267,10 +267,10 @@ def _components(nodes, behind, front, crossing):
 # BSP over one component
 
 
-def _bsp_order(component, corners, normals, eye, tolerance, scale):
+def _bsp_order(component, corners, normals, eye, tolerance, size):
     """Fragments of the component's facets, back to front, by a BSP tree."""
     polygons = [(_unique_corners(corners[i]), i) for i in component]
-    minimum_area = (1e-7 * scale) ** 2
+    minimum_area = (1e-7 * size) ** 2
     out_polygons, out_owners = [], []
     limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(limit, 10_000))

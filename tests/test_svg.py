@@ -144,12 +144,12 @@ def test_polygons_data_one_closed_subpath_each():
 # The document
 
 def picture(title="svgfacets", description="a test", layers=None, silhouette="M0 0l100 0 0 100z",
-            scale=10, shadow=True):
+            units=10, shadow=True):
     if layers is None:
         layers = [Layer("M0 0l100 0 0 100z", "#ff0000", "#ff0000"),
                   Layer("M0 0l50 0 0 50z", "#cc0000", "#cc0000"),
                   Layer("M5 5l10 0", "#140000", "#ff0000", width=1.0)]
-    return Picture(width=120, height=80, scale=scale, background="#140000", title=title,
+    return Picture(width=120, height=80, units=units, background="#140000", title=title,
                    description=description,
                    ground=Layer("M0 700l1200 0 0 100-1200 0z", "#00a000"),
                    shadow=Layer("M10 710l100 0 0 50z", "#004000") if shadow else None,
@@ -162,17 +162,17 @@ def parse(text):
     return root
 
 
-@pytest.mark.parametrize("scale", [1, 10, 1000])
-def test_document_structure(scale):
-    root = parse(to_svg(picture(scale=scale)))
-    assert [float(v) for v in re.split(r"[\s,]+", root.get("viewBox").strip())] == [0, 0, 120 * scale, 80 * scale]
+@pytest.mark.parametrize("units", [1, 10, 1000])
+def test_document_structure(units):
+    root = parse(to_svg(picture(units=units)))
+    assert [float(v) for v in re.split(r"[\s,]+", root.get("viewBox").strip())] == [0, 0, 120 * units, 80 * units]
     for key, value in (("width", 120), ("height", 80)):
         assert re.fullmatch(rf"{value}(px)?", root.get(key)), root.get(key)
     assert root.find(f"{NS}title").text == "svgfacets"
     assert root.find(f"{NS}desc").text == "a test"
     # Background rectangle covers the viewBox.
     rect = root.find(f"{NS}rect")
-    assert (float(rect.get("width")), float(rect.get("height"))) == (120 * scale, 80 * scale)
+    assert (float(rect.get("width")), float(rect.get("height"))) == (120 * units, 80 * units)
     assert rect.get("fill") == "#140000"
     # Path data is written as given.
     ds = [p.get("d") for p in root.iter(f"{NS}path")]
@@ -180,7 +180,7 @@ def test_document_structure(scale):
         assert layer.d in ds
     # A wireframe layer's own stroke width is in viewBox units.
     wire = [p for p in root.iter(f"{NS}path") if p.get("d") == "M5 5l10 0"][0]
-    assert float(wire.get("stroke-width")) == pytest.approx(1.0 * scale)
+    assert float(wire.get("stroke-width")) == pytest.approx(1.0 * units)
     # Facets are defined once and drawn by <use>: an underlay clipped to the silhouette, then exact.
     uses = list(root.iter(f"{NS}use"))
     assert [u.get(XLINK) or u.get("href") for u in uses] == ["#facets", "#facets"]
