@@ -21,6 +21,8 @@ the clipped corners); candidates with too many occluders or pieces are kept.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .geometry import clip_halfspace, inward_halfplanes, pad_corners, signed_area2
@@ -32,13 +34,51 @@ SPECK = 1e-6
 MAX_OCCLUDERS = 32
 #: A candidate split into more pieces than this is kept.
 MAX_PIECES = 64
+#: When clipping to what is seen (:func:`visible_parts`), a polygon with
+#: more occluders than this is drawn whole.
+MAX_OCCLUDERS_CLIPPED = 64
+#: The states :func:`visible_parts` gives.
+WHOLE, CLIPPED, HIDDEN = 0, 1, 2
 #: Rounds before which each piece's centroid is tested against the
 #: occluders still to come: one seen proves its polygon visible at once.
 CHECKS = (0, 1, 2, 4, 8, 16, 32)
 
 
-def drop_hidden(batch, screen, ordered, wire, cover, units):
-    """The facets and ordered polygons of a batch still seen once the later ones are drawn.
+@dataclass(frozen=True)
+class Seen:
+    """What is drawn of a batch once every polygon is cut to its visible part.
+
+    Attributes
+    ----------
+    free : (n,) bool
+        Free facets (which overlap no other facet) drawn whole.
+    free_pieces : (p, K, 2) int, free_owner : (p,) int
+        The visible pieces of the free facets the cover hides in part, and
+        their facets.
+    state : (m,) int8
+        Per ordered polygon: ``WHOLE``, ``CLIPPED`` or ``HIDDEN``.
+    pieces : (q, K, 2) int, owner : (q,) int
+        The visible pieces of the clipped ordered polygons (SVG units), and
+        the index of each one's polygon, ascending.
+    hidden : int
+        Polygons left out entirely.
+    apart : bool
+        Every polygon drawn meets no other: the order no longer matters
+        (colour bands may merge the whole batch).
+    """
+
+    free: np.ndarray
+    free_pieces: np.ndarray
+    free_owner: np.ndarray
+    state: np.ndarray
+    pieces: np.ndarray
+    owner: np.ndarray
+    hidden: int
+    apart: bool = False
+
+
+def seen_parts(batch, screen, ordered, wire, cover, units) -> Seen:
+    """Cut the polygons of a batch to what the later ones leave visible.
 
     Parameters
     ----------
@@ -46,22 +86,23 @@ def drop_hidden(batch, screen, ordered, wire, cover, units):
     screen, ordered : (n, k, 2), (m, K, 2) int
         The batch's facets and its ordered polygons in SVG units.
     wire : (n,) bool
-        Wireframe facets: they stay (their strokes reach beyond them).
+        Wireframe facets: they stay whole (their strokes reach beyond them).
     cover : (1, k, 2) int or None
         A polygon drawn after the batch (the ground, for the batch beyond it).
     units : int
         SVG units per px.
 
     The batch is drawn as its free facets (which overlap no other), then
-    the ordered polygons, then ``cover``: a polygon that all those drawn
-    after it cover entirely (:func:`covered`) is left out. Returns
-    ``(free, shown, hidden)``: the free facets kept, a mask over ``ordered``
-    and how many polygons were left out.
+    the ordered polygons, then ``cover``: each is cut to the part that
+    those drawn after it leave visible (:func:`visible_parts`), or left
+    out when nothing is (``hidden``).
     """
     free, parents, pairs = batch.free, batch.parents, batch.pairs
-    shown = np.ones(len(ordered), dtype=bool)
+    empty = np.zeros((0, screen.shape[1], 2), np.int64)
+    whole = Seen(free, empty, np.zeros(0, np.int64), np.full(len(ordered), WHOLE, np.int8), empty,
+                 np.zeros(0, np.int64), 0)
     if cover is None and (len(ordered) < 2 or pairs is None):
-        return free, shown, 0           # nothing drawn later, or too many pairs to look at
+        return whole                    # nothing drawn later, or too many pairs to look at
     none = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     inner = none if pairs is None else _fragment_pairs(pairs, parents, len(screen))
     lists, candidates = [ordered], [~wire[parents]]
@@ -76,11 +117,16 @@ def drop_hidden(batch, screen, ordered, wire, cover, units):
         end = len(polygons) - len(cover)
         inner = (np.concatenate([inner[0] + before, np.repeat(np.arange(end), len(cover))]),
                  np.concatenate([inner[1] + before, np.tile(np.arange(end, len(polygons)), end)]))
-    hidden = covered(polygons, candidates, unit=units, pairs=inner)
+    state, pieces, owner, apart = visible_parts(polygons, candidates, unit=units, pairs=inner)
+    pieces = np.rint(pieces).astype(np.int64)
+    mine = (owner >= before) & (owner < before + len(ordered))
+    free_ones = np.flatnonzero(free)
     if cover is not None:
         free = free.copy()
-        free[np.flatnonzero(free)[hidden[:before]]] = False
-    return free, ~hidden[before:before + len(ordered)], int(hidden.sum())
+        free[free_ones[state[:before] != WHOLE]] = False
+    return Seen(free, pieces[owner < before], free_ones[owner[owner < before]], state[before:before + len(ordered)],
+                pieces[mine], owner[mine] - before, int((state == HIDDEN).sum()),
+                bool(pairs is not None and apart.all()))
 
 
 def _fragment_pairs(pairs, parents, n):
@@ -150,6 +196,93 @@ def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pai
     visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
     hidden[tested] = ~visible[tested]
     return hidden
+
+
+def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pairs=None):
+    """What the later polygons leave of each candidate: whole, clipped to pieces, or hidden.
+
+    Parameters are those of :func:`covered`. Every convex candidate with
+    convex occluders gets all of them subtracted (at most
+    :data:`MAX_OCCLUDERS_CLIPPED`), so that what is drawn of it is only what
+    is seen: the visible parts of a picture then tile it, and no polygon
+    lies under the antialiased edge of one in front (the seams of issue 11).
+
+    Returns
+    -------
+    state : (m,) int8
+        ``WHOLE`` (no occluder, not a candidate, or over the limits: drawn as
+        it is, in order), ``CLIPPED`` or ``HIDDEN``.
+    pieces : (p, K, 2) float
+        The visible pieces of the clipped polygons (convex).
+    owner : (p,) int
+        The polygon of each piece, ascending.
+    apart : (m,) bool
+        Polygons whose drawn part (whole, pieces or nothing) meets no later
+        polygon: where every polygon is apart, the drawing order no longer
+        matters.
+    """
+    polygons = np.asarray(polygons, dtype=np.float64)
+    m = len(polygons)
+    state = np.full(m, WHOLE, dtype=np.int8)
+    pairs = overlap_pairs(polygons) if m >= 2 and pairs is None else pairs
+    if pairs is None:
+        return state, polygons[:0], np.zeros(0, np.int64), np.zeros(m, bool)   # too many pairs: all whole
+    back, front = pairs
+    apart = np.bincount(back, minlength=m) == 0
+    nothing = (state, polygons[:0], np.zeros(0, np.int64), apart)
+    if m < 2 or not candidates.any():
+        return nothing
+    convex = _convex(polygons)
+    # A polygon of no area (rounded to a line or a point on the grid) draws
+    # nothing: hidden, and in no one's way.
+    flat = candidates & (signed_area2(polygons) == 0)
+    state[flat] = HIDDEN
+    apart |= flat
+    # A folded candidate (a sliver that rounding folded) is tested by its
+    # convex hull, which holds it: hidden if the hull is, else drawn whole.
+    folded = candidates & ~convex & ~flat
+    if folded.any():
+        polygons = polygons.copy()
+        polygons[folded] = _hulls(polygons[folded])
+    usable = candidates[back] & (convex[back] | folded[back]) & convex[front]
+    usable |= flat[front] & candidates[back] & (convex[back] | folded[back])   # nothing to cut, nothing in the way
+    unusable = folded.copy()                    # never cut: its hull's pieces are not its own
+    unusable[back[~usable]] = True              # occluded by a polygon it is not cut by
+    keep = usable & ~flat[front] & ~flat[back]
+    back, front = back[keep], front[keep]
+    if len(back) == 0:
+        return state, polygons[:0], np.zeros(0, np.int64), apart | ~unusable & (state != WHOLE)
+    # The occluders holding most of a candidate's corners first: they
+    # cover the most, so pieces stay few.
+    held = _inside(polygons[back], polygons[front]).sum(axis=1)
+    order = np.lexsort((front, -held, back))
+    back, front = back[order], front[order]
+    tested, counts = np.unique(back, return_counts=True)
+    few = counts <= MAX_OCCLUDERS_CLIPPED
+    tested, counts = tested[few], counts[few]
+    keep = np.isin(back, tested)
+    front = front[keep]
+    first = np.zeros(m, np.int64)
+    number = np.zeros(m, np.int64)
+    first[tested] = np.cumsum(counts) - counts
+    number[tested] = counts
+    found = []
+    visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m, collect=found)
+    if found:
+        width = max(p.shape[1] for p, _ in found)
+        pieces = np.concatenate([pad_corners(p, width) for p, _ in found])
+        owner = np.concatenate([o for _, o in found])
+        own = ~folded[owner]
+        by_owner = np.argsort(owner[own], kind="stable")
+        pieces, owner = pieces[own][by_owner], owner[own][by_owner]
+    else:
+        pieces, owner = polygons[:0], np.zeros(0, np.int64)
+    clipped = np.zeros(m, dtype=bool)
+    clipped[owner] = True
+    state[tested[~visible[tested]]] = HIDDEN
+    state[clipped] = CLIPPED
+    apart |= (state != WHOLE) & ~unusable
+    return state, pieces, owner, apart
 
 
 def _convex(polygons: np.ndarray) -> np.ndarray:
@@ -234,18 +367,26 @@ def _seen(pieces, owner, polygons, first, number, front, step):
     return np.bincount(row[held], minlength=len(owner)) == 0
 
 
-def _subtract_all(polygons, tested, first, number, front, speck, m):
-    """Subtract each tested polygon's occluders in turn; ``(m,) bool`` still visible."""
+def _subtract_all(polygons, tested, first, number, front, speck, m, collect=None):
+    """Subtract each tested polygon's occluders in turn; ``(m,) bool`` still visible.
+
+    ``collect``, a list, receives ``(pieces, owner)`` of what is left of
+    every polygon that keeps something (all its occluders subtracted, no
+    early proof of visibility). Polygons cut into more than
+    :data:`MAX_PIECES` count as visible and give no pieces.
+    """
     visible = np.zeros(m, dtype=bool)
     pieces, owner = polygons[tested], tested.copy()
     step = 0
     while len(owner):
         done = number[owner] <= step
         visible[owner[done]] = True             # pieces survive every occluder
+        if collect is not None and done.any():
+            collect.append((pieces[done], owner[done]))
         pieces, owner = pieces[~done], owner[~done]
         if len(owner) == 0:
             break
-        if step in CHECKS:
+        if collect is None and step in CHECKS:
             seen = _seen(pieces, owner, polygons, first, number, front, step)
             if seen.any():
                 shows = np.zeros(m, dtype=bool)

@@ -29,29 +29,44 @@ def silhouette(screen: np.ndarray, convex: bool, units: int) -> str:
     return path_data(*outline.union(screen)[:2]) if len(screen) else ""
 
 
-def bands(screen, shape, indices, tables) -> list[Layer]:
-    """One path per colour: the outline of all facets of one shape and ramp index.
+def bands(screen, shape, indices, tables, rank=None) -> list[Layer]:
+    """One path per colour: the outline of all polygons of one shape and ramp index.
 
-    For facets whose drawing order does not matter (the visible facets of
-    one closed convex shape, or facets that overlap nothing): same-coloured
-    neighbours merge, so inner edges vanish from the file and the raster.
+    For polygons whose drawing order does not matter (the visible facets of
+    one closed convex shape, facets that overlap nothing, or polygons cut
+    to their visible parts): same-coloured neighbours merge, so inner edges
+    vanish from the file and the raster. ``rank (m,)``, where given, is each
+    polygon's place in the exact order: bands are then drawn by their
+    polygons' mean rank (roughly back to front), so where two cut pieces
+    overlap by their rounding to the grid the nearer one is on top.
     """
     if len(screen) == 0:
         return []
-    # Brightest first: the underlay's strokes of darker bands then lie over
-    # brighter ones, never the reverse (measured: fewer out-of-range pixels
-    # where narrow specular bands crowd together, tests/test_seams.py).
     values, group = np.unique((255 - indices) * len(tables) + shape, return_inverse=True)
-    points, starts, loop_group = outline.union(screen, group)
+    if rank is None:
+        # Brightest first: the underlay's strokes of darker bands then lie over
+        # brighter ones, never the reverse (measured: fewer out-of-range pixels
+        # where narrow specular bands crowd together, tests/test_seams.py).
+        sequence = np.arange(len(values))
+    else:
+        mean = np.bincount(group, weights=rank, minlength=len(values)) / np.bincount(group, minlength=len(values))
+        sequence = np.argsort(mean, kind="stable")
+    place = np.empty_like(sequence)
+    place[sequence] = np.arange(len(sequence))
+    points, starts, loop_group = outline.union(screen, place[group])
     data = grouped_path_data(points, starts, loop_group, len(values))
+    values = values[sequence]
     colors = tables[values % len(tables), 255 - values // len(tables)].tolist()
     return [Layer(d, c, c) for d, c in zip(data, colors) if d]
 
 
-def runs(screen, indices, shape, wire, tables, background) -> list[Layer]:
-    """Painter-ordered paths: consecutive facets of one colour share a path.
+def runs(polygons, slots, indices, shape, wire, tables, background) -> list[Layer]:
+    """Painter-ordered paths: consecutive polygons of one colour share a path.
 
-    Merging only consecutive facets keeps the drawing order exactly; a
+    ``polygons (p, k, 2)`` int are drawn in the order of their ``slots
+    (p,)`` (ascending; a polygon cut to its visible pieces has several
+    polygons in one slot); ``indices``, ``shape`` and ``wire`` are per slot.
+    Merging only consecutive slots keeps the drawing order exactly; a
     wireframe facet is its own path (filled with the background, stroked in
     the ramp's full colour), so later facets hide the lines behind them.
     """
@@ -59,7 +74,7 @@ def runs(screen, indices, shape, wire, tables, background) -> list[Layer]:
     new = np.ones(len(key), dtype=bool)
     new[1:] = (key[1:] != key[:-1]) | wire[1:] | wire[:-1]
     run = np.cumsum(new) - 1
-    points, starts, loop_run = outline.union(screen, run)
+    points, starts, loop_run = outline.union(polygons, run[slots])
     data = grouped_path_data(points, starts, loop_run, int(run[-1]) + 1)
     first = np.flatnonzero(new)
     fills = tables[shape[first], indices[first]].tolist()

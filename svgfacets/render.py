@@ -15,7 +15,7 @@ from . import svg
 from .colors import css_color
 from .frame import Frame, prepare
 from .geometry import pad_corners
-from .hidden import drop_hidden
+from .hidden import HIDDEN, WHOLE, seen_parts
 from .layers import bands, runs, silhouette, wire_edges
 from .ordering import Arrangement, Batch, arrange
 from .shadow import shadow_layer
@@ -106,24 +106,49 @@ def draw(frame: Frame, batch: Batch, ground: Layer | None, stats: Stats):
         return wire_edges(screen, tables[0]), ""
     cover = None if ground is None else frame.to_units(frame.scene.ground.polygon())[None]
     ordered = frame.to_units(batch.polygons)
-    free, shown, hidden = drop_hidden(batch, screen, ordered, wire, cover, frame.units)
-    stats.hidden += hidden
-    ordered, parents = ordered[shown], batch.parents[shown]
+    seen = seen_parts(batch, screen, ordered, wire, cover, frame.units)
+    stats.hidden += seen.hidden
+    # What is drawn of each ordered polygon, in order: the polygon itself, or
+    # its visible pieces (one path per run of a colour, so a polygon's pieces
+    # show no seams between them).
+    shown = seen.state != HIDDEN
+    whole = np.flatnonzero(seen.state == WHOLE)
+    slot = np.cumsum(shown) - 1
+    polygons = [ordered[whole], seen.pieces]
+    slots = [slot[whole], slot[seen.owner]]
+    parents = batch.parents[shown]
     # Wireframe facets that overlap nothing are drawn one by one (a band
     # would lose their inner edges), before the ordered ones.
-    lone = np.flatnonzero(free & wire)
+    lone = np.flatnonzero(seen.free & wire)
     if len(lone):
-        width = max(screen.shape[1], ordered.shape[1])
-        ordered = np.concatenate([pad_corners(screen[lone], width), pad_corners(ordered, width)])
+        polygons.insert(0, screen[lone])
+        slots = [np.arange(len(lone))] + [s + len(lone) for s in slots]
         parents = np.concatenate([lone, parents])
-    drawn = free.copy()
+    drawn = seen.free.copy()
     drawn[parents] = True
-    stats.drawn += int(free.sum()) + len(ordered) - len(lone)
-    free = free & ~wire
-    layers = bands(screen[free], facets.shape[free], facets.index[free], tables)
+    drawn[seen.free_owner] = True
+    stats.drawn += int(seen.free.sum()) + len(np.unique(seen.free_owner)) + len(parents) - len(lone)
+    free = seen.free & ~wire
+    banded = [screen[free], seen.free_pieces]
+    owners = [np.flatnonzero(free), seen.free_owner]
+    rank = None
+    if seen.apart and not wire.any():
+        # Everything drawn meets nothing else: the order no longer matters,
+        # and each colour becomes one band over the whole batch.
+        banded += polygons
+        owners += [parents[np.concatenate(slots)]]
+        rank = np.concatenate([np.full(len(owners[0]) + len(owners[1]), -1.0), np.concatenate(slots)])
+        polygons, parents = [], parents[:0]
+    width = max(p.shape[1] for p in banded)
+    owners = np.concatenate(owners)
+    layers = bands(np.concatenate([pad_corners(p, width) for p in banded]),
+                   facets.shape[owners], facets.index[owners], tables, rank)
     if len(parents):
-        layers += runs(ordered, facets.index[parents], facets.shape[parents], wire[parents], tables,
-                       frame.scene.canvas.background)
+        width = max(p.shape[1] for p in polygons)
+        polygons, slots = np.concatenate([pad_corners(p, width) for p in polygons]), np.concatenate(slots)
+        by_slot = np.argsort(slots, kind="stable")
+        layers += runs(polygons[by_slot], slots[by_slot], facets.index[parents], facets.shape[parents],
+                       wire[parents], tables, frame.scene.canvas.background)
     shaded = ~wire & drawn
     if frame.convex:
         return layers, silhouette(screen, True, frame.units)

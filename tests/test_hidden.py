@@ -111,10 +111,13 @@ def test_every_reported_polygon_is_covered_by_later_ones(name, factor):
 
 
 def _without_removal(monkeypatch):
-    """Turn the removal off: nothing is ever reported hidden."""
+    """Turn the removal off: every polygon is drawn whole, nothing reported hidden."""
     import sys
-    monkeypatch.setattr(sys.modules["svgfacets.hidden"], "covered",
-                        lambda polygons, candidates, **options: np.zeros(len(polygons), bool))
+    from svgfacets.hidden import WHOLE
+    monkeypatch.setattr(sys.modules["svgfacets.hidden"], "visible_parts",
+                        lambda polygons, candidates, **options: (np.full(len(polygons), WHOLE, np.int8),
+                                                                 polygons[:0], np.zeros(0, np.int64),
+                                                                 np.zeros(len(polygons), bool)))
 
 
 def test_the_ground_hides_every_facet_below_it(monkeypatch):

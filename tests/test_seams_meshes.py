@@ -89,7 +89,6 @@ def test_meshes_are_hard_and_small(name):
     assert len(scene.shapes) > 1 or not scene.shapes[0].convex
 
 
-@pytest.mark.xfail(strict=True, reason="issue 11: partly hidden polygons show through antialiased edges")
 @pytest.mark.parametrize("name", sorted(SCENES))
 def test_hard_meshes_have_no_seam_pixels(name):
     count, _ = seam_pixels(svgfacets.render(SCENES[name]()))
