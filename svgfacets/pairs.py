@@ -50,12 +50,13 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
         candidates = sweep_candidates(low, high, slack)
     if candidates is None:
         return None
+    axes = _axes(points)
     kept_a, kept_b = [], []
     for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
         a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]
         near = np.all((low[a] < high[b] - slack) & (low[b] < high[a] - slack), axis=1)
         a, b = a[near], b[near]
-        together = ~separated(points[a], points[b], slack) & ~separated(points[b], points[a], slack)
+        together = ~_apart(axes, points, a, b, slack) & ~_apart(axes, points, b, a, slack)
         kept_a.append(a[together])
         kept_b.append(b[together])
     if not kept_a:
@@ -69,19 +70,24 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
 def cell_candidates(low, high, slack):
     """Pairs of boxes sharing a grid cell, each pair once; ``None`` if no grid stays in the budget.
 
-    Cells of twice the median box size, or, where boxes crowd (facets seen
-    nearly edge-on), the same or half of it: the first within the budget.
+    Cells of twice, once or half the median box size: the one whose
+    candidates (pairs, plus the cell records that list them) are fewest,
+    counted before any pair is made. Fewer are not always smaller cells: a
+    box then lists itself in more cells.
     """
-    extent = float(np.median(np.maximum(high - low, 0).max(axis=1)))
-    for size in (2.0, 1.0, 0.5):
-        found = _cell_pairs(low, high, slack, size * max(extent, slack, 1e-300))
-        if found is not None:
-            return found
-    return None
+    extent = max(float(np.median(np.maximum(high - low, 0).max(axis=1))), slack, 1e-300)
+    costs = {size: _cell_pairs(low, high, slack, size * extent, count=True) for size in (2.0, 1.0, 0.5)}
+    within = [size for size, cost in costs.items() if cost is not None]
+    if not within:
+        return None
+    return _cell_pairs(low, high, slack, min(within, key=costs.get) * extent)
 
 
-def _cell_pairs(low, high, slack, cell):
-    """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget."""
+def _cell_pairs(low, high, slack, cell, count=False):
+    """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget.
+
+    With ``count``, only how many candidates and cell records that makes.
+    """
     n = len(low)
     first, last = np.floor(low / cell), np.floor((high - slack) / cell)
     if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
@@ -110,6 +116,8 @@ def _cell_pairs(low, high, slack, cell):
     total = int(later.sum())
     if total > PAIR_BUDGET:
         return None
+    if count:
+        return total + records
     i = np.repeat(np.arange(records), later)
     j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
     a, b = owner[i], owner[j]
@@ -135,6 +143,26 @@ def sweep_candidates(low, high, slack):
     first = np.repeat(np.arange(n), counts)
     second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))
     return order[first], order[second]
+
+
+def _axes(points: np.ndarray):
+    """Each polygon's unit edge normals and its own extent along them, once per polygon:
+    ``(normals (n, k, 2), low (n, k), high (n, k), usable (n, k))``."""
+    edges = np.roll(points, -1, axis=1) - points
+    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
+    length = np.linalg.norm(normals, axis=-1)
+    usable = length > 0
+    normals = normals / np.where(usable, length, 1.0)[..., None]
+    own = np.einsum("nkd,njd->nkj", normals, points)
+    return normals, own.min(axis=2), own.max(axis=2), usable
+
+
+def _apart(axes, points, a, b, slack) -> np.ndarray:
+    """Pairs ``(a[i], b[i])`` split by an edge normal of ``a[i]``: (m,) bool (as :func:`separated`)."""
+    normals, low, high, usable = axes
+    other = np.einsum("mkd,mjd->mkj", normals[a], points[b])
+    apart = (high[a] <= other.min(axis=2) + slack) | (other.max(axis=2) <= low[a] + slack)
+    return np.any(apart & usable[a], axis=1)
 
 
 def separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray:
