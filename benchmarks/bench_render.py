@@ -15,87 +15,44 @@ See benchmarks/README.md for what each number means.
 from __future__ import annotations
 
 import argparse
-import gc
-import os
-import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
+import svgwrite
+
+import svgfacets
+from svgfacets import svg
+from svgfacets.colors import hex_color
+from svgfacets.measure.bench import machine as bench_machine
+from svgfacets.measure.timing import samples as interleaved
+from svgfacets.ordering import arrange, cull
+from svgfacets.render import XML_HEADER, Stats, compose
+from svgfacets.shadow import shadow_layer
+
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-import numpy as np  # noqa: E402
-import svgwrite  # noqa: E402
-
-import svgfacets  # noqa: E402
-from svgfacets import svg  # noqa: E402
-from svgfacets.colors import hex_color  # noqa: E402
-from svgfacets.render import (  # noqa: E402
-    Stats, compose, cull, facets_and_normals, ground_sides, resolve_view, shade, shadow_layer,
-)
-
-XML_HEADER = '<?xml version="1.0" encoding="utf-8"?>\n'
 TARGET_RATIO = 3.0
-
-
-# --------------------------------------------------------------------------- timing
-
-def interleaved(jobs: dict, runs: int) -> dict[str, list[float]]:
-    """Time every job once per round, ``runs`` rounds, after one warm-up round.
-
-    Interleaving puts every measurement under the same drift (CPU frequency,
-    other load), so ratios of medians taken here are far steadier than
-    medians taken one job after the other. A job returns ``None`` (timed
-    here) or a dict of sub-timings in ms (it timed itself: the stages).
-    """
-    samples: dict[str, list[float]] = {}
-    for round_ in range(runs + 1):
-        for name, fn in jobs.items():
-            gc.collect()
-            start = time.perf_counter()
-            result = fn()
-            ms = (time.perf_counter() - start) * 1e3
-            if round_ == 0:
-                continue  # warm-up
-            if isinstance(result, dict):
-                for sub, value in result.items():
-                    samples.setdefault(sub, []).append(value)
-            else:
-                samples.setdefault(name, []).append(ms)
-    return samples
 
 
 # --------------------------------------------------------------------------- the pipeline, stage by stage
 
-STAGES = ("tessellate + normals", "view", "shade", "shadow", "cull", "compose", "to_svg")
+STAGES = ("prepare", "shadow", "arrange", "compose", "to_svg")
 
 
 def staged_render(scene, clock: dict[str, float] | None = None) -> tuple[str, Stats]:
-    """``render(scene)`` with each stage's call timed (same calls, same order as render.py)."""
+    """``render(scene)`` with each stage's call timed: the same public calls, in the same
+    order, as :func:`svgfacets.render.render`."""
     stats = Stats()
     t = time.perf_counter
     marks = [t()]
-    facets, normals = facets_and_normals(scene, stats)
+    frame = svgfacets.prepare(scene)
     marks.append(t())
-    camera = resolve_view(scene, facets)
-    # render() orients two-sided facets towards the eye right after the view; counted here.
-    two_sided = (~np.array([s.closed for s in scene.shapes], dtype=bool)[facets.shape]
-                 if len(facets) else np.zeros(0, bool))
-    normals = np.where((two_sided & (normals @ camera.eye < 0))[:, None], -normals, normals)
+    shadow = shadow_layer(frame)
     marks.append(t())
-    indices = shade(normals, scene.light, camera.eye)
+    arrangement = arrange(frame)
     marks.append(t())
-    shadow = shadow_layer(scene, facets, normals, two_sided, camera)
-    marks.append(t())
-    visible = cull(normals, camera.eye, ~two_sided)
-    stats.culled = int((~visible).sum())
-    sides, ground_slot = ground_sides(scene, facets.take(visible), normals[visible], indices[visible], camera)
-    marks.append(t())
-    picture = compose(scene, sides, ground_slot, camera, shadow, stats)
+    picture = compose(frame, arrangement, shadow, stats)
     marks.append(t())
     text = XML_HEADER + svg.to_svg(picture)
     marks.append(t())
@@ -106,7 +63,7 @@ def staged_render(scene, clock: dict[str, float] | None = None) -> tuple[str, St
 
 
 def stage_job(scene):
-    """A job for :func:`interleaved`: one staged render, its stage times and their sum."""
+    """A job for the timing loop: one staged render, its stage times and their sum."""
     def run():
         clock: dict[str, float] = {}
         staged_render(scene, clock)
@@ -117,19 +74,20 @@ def stage_job(scene):
 
 # --------------------------------------------------------------------------- baselines
 
+def front_facets(frame):
+    """The frame's facets that face the eye (two-sided ones always), as render() culls them."""
+    facets = frame.facets
+    return facets.take(cull(facets.normal, frame.view.eye, ~facets.two_sided))
+
+
 def visible_geometry(scene):
     """The culled front facets of the scene, projected to screen px with render()'s view,
     plus their ramp colours (for the naive baseline). Computed once, outside the timings."""
-    stats = Stats()
-    facets, normals = facets_and_normals(scene, stats)
-    camera = resolve_view(scene, facets)
-    closed = np.array([s.closed for s in scene.shapes], dtype=bool)[facets.shape]
-    visible = cull(normals, camera.eye, closed)
-    indices = shade(normals, scene.light, camera.eye)[visible]
-    screen = camera.project(facets.corners[visible])           # (m, 4, 2) float px
-    ramp = scene.shapes[0].palette(scene.light)
-    fills = [hex_color(c) for c in ramp[indices]]
-    return screen, fills, facets, normals, camera
+    frame = svgfacets.prepare(scene)
+    visible = front_facets(frame)
+    screen = frame.view.project(visible.corners)                 # (m, 4, 2) float px
+    fills = [hex_color(c) for c in frame.palettes[visible.shape, visible.index]]
+    return screen, fills, frame
 
 
 def _svg_open(width, height, viewbox=None) -> str:
@@ -181,13 +139,11 @@ def naive_svgwrite(screen, fills, width, height) -> str:
 
 
 def bare_pipeline(scene, floor):
-    """Floor + the minimum geometry: tessellate, normals, cull, project, format."""
+    """Floor + the minimum geometry: tessellate, normals, view, shade (all in prepare), cull,
+    project, format."""
     def run():
-        stats = Stats()
-        facets, normals = facets_and_normals(scene, stats)
-        camera = resolve_view(scene, facets)
-        visible = normals @ camera.eye > 1e-12
-        screen = camera.project(facets.corners[visible])
+        frame = svgfacets.prepare(scene)
+        screen = frame.view.project(front_facets(frame).corners)
         return floor(screen, scene.canvas.width, scene.canvas.height)
     return run
 
@@ -195,13 +151,9 @@ def bare_pipeline(scene, floor):
 # --------------------------------------------------------------------------- report
 
 def machine() -> str:
-    try:
-        nproc = subprocess.run(["nproc"], capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        nproc = str(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count())
-    return (f"nproc {nproc}, {platform.machine()}, {platform.system()} {platform.release()}; "
-            f"Python {platform.python_version()}, numpy {np.__version__}, "
-            f"svgwrite {getattr(svgwrite, '__version__', '?')}, svgfacets {svgfacets.__version__}")
+    """The bench's machine line plus the versions this report depends on."""
+    return (f"{bench_machine()}, svgwrite {getattr(svgwrite, '__version__', '?')}, "
+            f"svgfacets {svgfacets.__version__}")
 
 
 def main(argv=None) -> int:
@@ -242,7 +194,7 @@ def main(argv=None) -> int:
     jobs["naive svgwrite"] = lambda: naive_svgwrite(screen, fills, width, height)
     jobs["torus render"] = lambda: svgfacets.render(torus_scene)
     jobs["torus stages"] = lambda: {"torus " + k: v for k, v in stage_job(torus_scene)().items()}
-    samples = interleaved(jobs, runs)
+    samples = interleaved(jobs, runs, collect=True)
     med = {name: float(np.median(v)) for name, v in samples.items()}
 
     render_ms = med["render"]
@@ -280,9 +232,11 @@ def main(argv=None) -> int:
         f"| **sum of stages** | **{total:.2f}** | 100% |",
         f"| **end to end `render()`** | **{render_ms:.2f}** | |",
         "",
-        "*view* includes render()'s two-sided normal flip; *cull* includes `facets.take`; "
-        "*compose* = colour bands (outline union per ramp index) + silhouette union + ground + "
-        "path formatting; *to_svg* = svgwrite tree + `tostring()` + XML header. "
+        "The stages are render()'s own public calls: *prepare* = `svgfacets.prepare` (tolerances, "
+        "tessellation, normals, view, two-sided flip, shading, colour tables); *shadow* = "
+        "`shadow.shadow_layer`; *arrange* = `ordering.arrange` (cull, ground split, order); *compose* = "
+        "`render.compose` (hidden polygons, colour bands or painter runs, silhouette, ground, path "
+        "formatting); *to_svg* = `svg.to_svg` + the XML header. "
         "Shares are of the median sum of stages.",
         "",
         "## Ratios",
@@ -294,7 +248,7 @@ def main(argv=None) -> int:
         f"median of paired rounds {paired:.1f}x) |",
         f"| render / strict floor (fastest variant: {strict_name}, {floor_ms[strict_name]:.2f} ms) "
         f"| {render_ms / floor_ms[strict_name]:.1f}x |",
-        f"| render / (fastest floor + bare geometry: tessellate, normals, cull, project; {geometry_name}, "
+        f"| render / (fastest floor + bare geometry: `prepare`, cull, project; {geometry_name}, "
         f"{geometry_ms:.2f} ms) "
         f"| {render_ms / geometry_ms:.1f}x |",
         f"| naive svgwrite (`<polygon>` per facet, debug=True; {naive_ms:.1f} ms) / render | {naive_ms / render_ms:.1f}x |",
