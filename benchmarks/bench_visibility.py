@@ -1,78 +1,53 @@
-"""Painter's order against the exact order on the hard scenes, measured in one run.
+"""Painter's order against the exact order on the hard scenes: section 4 of ``svgfacets bench`` alone.
 
-Run from the repository root: ``python benchmarks/bench_visibility.py``.
-For each scene and method: the median render time (SVG text, 7 runs after
-a warm-up), facets in, polygons out (fragments included), bytes, and wrong
-pixels against the z-buffer oracle of tests/helpers.py. Then the target
-case: two interlocked tori of 96 x 48 facets each. Writes the table to
-benchmarks/visibility.md too.
+Run from the repository root::
+
+    python benchmarks/bench_visibility.py              # ~1 min; writes benchmarks/visibility.md
+    python benchmarks/bench_visibility.py --quick      # no 800 x 800 tori, 3 timing rounds
+    python benchmarks/bench_visibility.py --runs 9 --out /tmp/visibility.md
+
+The measuring is :func:`svgfacets.measure.bench.visibility_section` (the
+scenes are :func:`svgfacets.measure.bench.hard_scenes`): for each hard scene
+and each order, the median render time of interleaved rounds, bytes, facets
+in, polygons drawn and hidden (left out), and the wrong pixels against a
+z-buffer of the render's own facets (against the exact picture for the sunk
+sphere). This script only picks the configuration and writes the Markdown.
 """
 
-import platform
-import statistics
+from __future__ import annotations
+
+import argparse
 import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))
+from svgfacets.measure import bench
 
-import svgfacets  # noqa: E402
-from svgfacets.render import Stats  # noqa: E402
-from helpers import wrong_pixels_against_zbuffer  # noqa: E402
-
-SCENES = ["14-tori-chain", "15-woven-bars", "16-crossing-quads", "17-sunk-sphere",
-          "18-torus-and-sphere", "19-long-and-small"]
-RUNS = 7
+HERE = Path(__file__).resolve().parent
 
 
-def median_time(scene):
-    svgfacets.render(scene)
-    times = []
-    for _ in range(RUNS):
-        started = time.perf_counter()
-        svgfacets.render(scene)
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
-
-
-def polygons_out(scene):
-    """The render's stats: facets in (visible after culling), polygons drawn, hidden, bytes."""
-    stats = Stats()
-    text = svgfacets.render(scene, stats=stats)
-    return stats.facets - stats.dropped - stats.culled, stats.drawn, stats.hidden, len(text.encode())
-
-
-def row(name, scene, order, oracle=True):
-    scene = scene.replace(order=order)
-    facets_in, out, hidden, size = polygons_out(scene)
-    seconds = median_time(scene)
-    wrong = wrong_pixels_against_zbuffer(scene)[0] if oracle else "-"
-    return f"| {name} | {order} | {1000 * seconds:.1f} | {facets_in} | {out} | {hidden} | {size:,} | {wrong} |"
-
-
-def main():
-    lines = [f"# Painter against exact order", "",
-             f"Machine: {platform.machine()}, Python {platform.python_version()}; medians of {RUNS} runs "
-             "in one process (absolute times are noisy; compare within a row pair).", "",
-             "| scene | order | median ms | facets in | polygons drawn | hidden (left out) | bytes | wrong pixels |",
-             "|---|---|---:|---:|---:|---:|---:|---:|"]
-    for name in SCENES:
-        scene = svgfacets.load_scene(ROOT / "gallery" / f"{name}.toml")
-        scene = scene.replace(canvas=svgfacets.Canvas(width=400, height=320))
-        for order in ("painter", "exact"):
-            lines.append(row(name, scene, order, oracle=name != "17-sunk-sphere"))
-            print(lines[-1], flush=True)
-    tori = svgfacets.Scene([svgfacets.torus(minor_radius=0.3, steps=[96, 48]),
-                            svgfacets.torus(minor_radius=0.3, steps=[96, 48], center=(1, 0, 0), rotate=(90, 0, 30))])
-    for order in ("painter", "exact"):
-        lines.append(row("tori 2 x 96 x 48, 800 x 800", tori, order, oracle=True))
-        print(lines[-1], flush=True)
-    lines += ["", "The sunk sphere has no z-buffer entry (the ground is not a facet of the oracle): "
-              "tests/test_visibility.py checks it against the analytic figure instead."]
-    (ROOT / "benchmarks" / "visibility.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="leave out the 800 x 800 tori; 3 rounds")
+    parser.add_argument("--runs", help=f"timed rounds (default {bench.BASE.runs}, 3 with --quick)")
+    parser.add_argument("--out", type=Path, default=HERE / "visibility.md")
+    args = parser.parse_args(argv)
+    cfg = bench.config(quick=args.quick, runs=args.runs)
+    started = time.perf_counter()
+    body = bench.visibility_section(cfg, bench.stderr_progress)
+    seconds = time.perf_counter() - started
+    command = "python benchmarks/bench_visibility.py" + "".join(f" {a}" for a in (argv if argv is not None else sys.argv[1:]))
+    text = "\n".join([
+        "# Painter against exact order", "",
+        f"Written by `{command}` ({seconds:.0f} s): `svgfacets bench`'s section 4 alone "
+        "(`svgfacets.measure.bench.visibility_section`). "
+        f"Machine: {bench.machine()}. Median ms of {cfg.runs} interleaved rounds, one process; absolute "
+        "times are noisy, compare within a row pair.", "",
+        body, ""])
+    args.out.write_text(text)
+    print(text)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
