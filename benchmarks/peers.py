@@ -15,7 +15,7 @@ the same pixels as in svgfacets' picture (same zoom, same centre), so seam
 counts compare like for like.
 
 Times are the median of ``--runs`` interleaved rounds after one warm-up round
-(as in bench_render.py): each round renders with every tool once. A peer
+(``svgfacets.measure.timing``, as in bench_render.py): each round renders with every tool once. A peer
 that does not import is skipped with a note. Prints a Markdown report and
 writes it to ``benchmarks/peers.md``. See benchmarks/README.md.
 """
@@ -29,22 +29,18 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
+import svgfacets
+import svgfacets.svg
+from svgfacets.measure.bench import machine
+from svgfacets.measure.oracle import draw_list, erode, zbuffer
+from svgfacets.measure.seams import seam_pixels
+from svgfacets.measure.timing import samples
+
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
-for folder in (ROOT, HERE, ROOT / "tests"):
-    if str(folder) not in sys.path:
-        sys.path.insert(0, str(folder))
-
-import numpy as np  # noqa: E402
-
-import svgfacets  # noqa: E402
-import svgfacets.svg  # noqa: E402
-from svgfacets.lighting import shade  # noqa: E402
-from svgfacets.render import Stats, draw_list, facets_and_normals, resolve_view  # noqa: E402
-
-from bench_render import interleaved, machine  # noqa: E402
-from helpers import SEAM_LEVELS, erode, point_raster, seam_pixels  # noqa: E402
-
+#: A pixel more than this many levels outside the range of its samples is a seam pixel.
+SEAM_LEVELS = 4
 XML_HEADER = '<?xml version="1.0" encoding="utf-8" ?>\n'
 FACTOR = 4                       # the reference raster's samples per pixel, per axis
 METHODS = ("difference", "range")   # seam methods, in order of preference
@@ -57,13 +53,12 @@ class Sphere:
     """The seed's sphere facets, their colours and svgfacets' framing of them."""
 
     def __init__(self, scene):
-        facets, normals = facets_and_normals(scene, Stats())
-        view = resolve_view(scene, facets)
-        indices = shade(normals, scene.light, view.eye)
-        self.corners = facets.corners                          # (n, 4, 3)
-        self.rgb = scene.shapes[0].palette(scene.light)[indices]  # (n, 3) uint8
+        frame = svgfacets.prepare(scene)
+        facets = frame.facets
+        self.corners = facets.corners                                 # (n, 4, 3)
+        self.rgb = frame.palettes[facets.shape, facets.index]        # (n, 3) uint8
         self.fills = ["#%02x%02x%02x" % tuple(c) for c in self.rgb.tolist()]
-        self.view = view
+        self.view = frame.view
         self.width, self.height = scene.canvas.width, scene.canvas.height
 
 
@@ -233,10 +228,12 @@ def _block_range(samples: np.ndarray, height: int, width: int):
 
 
 def svgfacets_silhouette(scene) -> np.ndarray:
-    """Covered samples per pixel of svgfacets' drawn facets (tests/helpers.py, as test_seams)."""
-    screen, rgb, _, _ = draw_list(scene)
-    _, covered = point_raster(screen, rgb, scene.canvas.width, scene.canvas.height, factor=FACTOR)
-    return covered
+    """Covered samples per pixel of svgfacets' drawn facets: the z-buffer oracle's samples
+    (:func:`svgfacets.measure.oracle.zbuffer`, pixel-centre samples on a 4 x 4 grid)."""
+    screen, _, _, depth = draw_list(scene)
+    width, height = scene.canvas.width, scene.canvas.height
+    winner = zbuffer(screen, depth, width, height, factor=FACTOR)
+    return (winner >= 0).reshape(height, FACTOR, width, FACTOR).sum(axis=(1, 3))
 
 
 def without_underlay(fn):
@@ -285,8 +282,7 @@ def main(argv=None) -> int:
         if misfit > 0.05:
             notes.append(f"{name}: framing differs from svgfacets' by up to {misfit:.2f} px")
 
-    samples = interleaved(jobs, runs)
-    median = {name: float(np.median(v)) for name, v in samples.items()}
+    median = {name: float(np.median(v)) for name, v in samples(jobs, runs, collect=True).items()}
     timing = time.perf_counter() - wall
 
     # The seam method, checked on svgfacets' own output first: it must find
@@ -294,7 +290,8 @@ def main(argv=None) -> int:
     silhouette = svgfacets_silhouette(scene)
     counts = {"svgfacets": seam_counts(texts["svgfacets"], width, height, silhouette)}
     bare = seam_counts(without_underlay(lambda: svgfacets.render(scene)), width, height, silhouette)
-    exact = (seam_pixels(scene)[0], without_underlay(lambda: seam_pixels(scene)[0]))
+    exact = (seam_pixels(texts["svgfacets"])[0],
+             seam_pixels(without_underlay(lambda: svgfacets.render(scene)))[0])
     passes = {m: counts["svgfacets"][m] == 0 and bare[m] > 1000 for m in METHODS}
     method = next((m for m in METHODS if passes[m]), None)
     for m in METHODS:
@@ -352,7 +349,8 @@ def main(argv=None) -> int:
     for m in METHODS:
         lines.append(f"| {m} | {counts['svgfacets'][m]:,} | {bare[m]:,} | {'passed' if passes[m] else 'FAILED'} |")
     lines += [
-        f"| the tests' exact rule (`tests/helpers.py: seam_pixels`, svgfacets' geometry) | "
+        f"| issue 11's rule (`svgfacets.measure.seams.seam_pixels`: antialiased against crispEdges "
+        f"raster, 3 x 3 range, 32 levels) | "
         f"{exact[0]:,} | {exact[1]:,} | reference |",
         "",
         ("The table uses the first method that passes." if method else

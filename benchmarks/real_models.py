@@ -27,7 +27,7 @@ Times are the median of ``--runs`` interleaved rounds (svgfacets, then
 matplotlib, each round) after one warm-up render of each tool. Seams are
 counted on svgfacets' SVG by svgfacets/measure/seams.py (issue 11's rule, 32 and 8
 levels); wrong pixels by the z-buffer oracle
-(:func:`svgfacets.metrics.wrong_pixels_against_zbuffer`: pixels, away from
+(:func:`svgfacets.measure.oracle.wrong_pixels_against_zbuffer`: pixels, away from
 facet edges, whose colour is not the nearest facet's; out of the pixels
 checked). The largest model is profiled (cProfile, one render). Writes the
 report to ``benchmarks/real_models.md``; progress goes to stderr.
@@ -39,25 +39,30 @@ import argparse
 import cProfile
 import io
 import pstats
+import runpy
 import statistics
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+
+import svgfacets
+from svgfacets.measure.oracle import wrong_pixels_against_zbuffer
+from svgfacets.measure.seams import seam_counts
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-for folder in (ROOT, ROOT / "tests"):
-    if str(folder) not in sys.path:
-        sys.path.insert(0, str(folder))
 
-import numpy as np  # noqa: E402
 
-import svgfacets  # noqa: E402
-from svgfacets.metrics import wrong_pixels_against_zbuffer  # noqa: E402
-from svgfacets.render import Stats, lit_facets  # noqa: E402
-from svgfacets.measure.seams import seam_counts  # noqa: E402
+def tests_meshes():
+    """The generated hard meshes of tests/meshes.py, loaded from that one file by its path
+    (it is test data, not part of the package; nothing is added to ``sys.path``)."""
+    return SimpleNamespace(**runpy.run_path(str(ROOT / "tests" / "meshes.py")))
 
-import meshes  # noqa: E402
+
+meshes = tests_meshes()
 
 MODELS_DIR = Path("/work/shared/models")
 MODELS = ("cow", "alligator", "beetle-alt")
@@ -118,9 +123,9 @@ def matplotlib_job(scene):
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    facets, _, _, indices, _ = lit_facets(scene, Stats())
-    ramps = np.stack([shape.palette(scene.light) for shape in scene.shapes])
-    colours = ramps[facets.shape, indices] / 255.0
+    frame = svgfacets.prepare(scene)
+    facets = frame.facets
+    colours = frame.palettes[facets.shape, facets.index] / 255.0
     # Mesh facets are quads whose last corner repeats for a triangle.
     triangles = facets.corners[:, :3]
     low, high = triangles.reshape(-1, 3).min(axis=0), triangles.reshape(-1, 3).max(axis=0)
@@ -156,9 +161,9 @@ def measure(label: str, scene, count: int, edges: int, runs: int, keep: Path | N
     peer = matplotlib_job(scene)
     ours_ms, theirs_ms = [], []
     svg_text = peer_text = ""
-    stats = Stats()
+    stats = svgfacets.Stats()
     for round_ in range(runs):
-        stats = Stats()
+        stats = svgfacets.Stats()
         t, svg_text = timed(lambda: svgfacets.render(scene, stats=stats))
         ours_ms.append(t)
         t, peer_text = timed(peer)
@@ -181,7 +186,7 @@ def measure(label: str, scene, count: int, edges: int, runs: int, keep: Path | N
 
 
 STAGES = (
-    ("overlap pairs (ordering.overlap_pairs)", "ordering.py", "overlap_pairs"),
+    ("overlap pairs (pairs.overlap_pairs)", "pairs.py", "overlap_pairs"),
     ("exact order, all of it (visibility.exact_order)", "visibility.py", "exact_order"),
     ("  of which pair constraints (visibility._pair_constraints)", "visibility.py", "_pair_constraints"),
     ("  of which cycles split (visibility._bsp_order)", "visibility.py", "_bsp_order"),
@@ -227,7 +232,7 @@ def report(rows, top, stages, total, profiled, runs, command) -> str:
         f"{SIZE} x {SIZE} px; times are the median of {runs} interleaved rounds, ms.",
         "Ratio = matplotlib ms / svgfacets ms (above 1: svgfacets is faster). "
         "Seams: svgfacets/measure/seams.py (issue 11's rule) at 32 and 8 levels. "
-        "Z-buffer: wrong pixels / pixels checked (svgfacets.metrics.wrong_pixels_against_zbuffer).",
+        "Z-buffer: wrong pixels / pixels checked (svgfacets.measure.oracle.wrong_pixels_against_zbuffer).",
         "",
         "| model | triangles | boundary edges | svgfacets ms | matplotlib ms | ratio | svgfacets bytes | "
         "matplotlib bytes | seams (32) | seams (8) | z-buffer wrong / checked |",

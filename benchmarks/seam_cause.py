@@ -6,7 +6,7 @@ Run from the repository root (needs shapely, for this experiment only)::
     python benchmarks/seam_cause.py          # ~1 min; writes benchmarks/seam_cause.md
 
 For each hard mesh of tests/meshes.py, the drawn polygons of the render
-(:func:`svgfacets.render.draw_list`: screen px, colours, drawing order) are
+(:func:`svgfacets.measure.oracle.draw_list`: screen px, colours, drawing order) are
 written as SVGs of one ``<path>`` per polygon, in that order, in variants:
 
 * ``all``: every polygon, as the ordered list has them;
@@ -30,26 +30,32 @@ lies under the visible facets' shared edges: partly hidden polygons.
 
 from __future__ import annotations
 
+import runpy
 import sys
 from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+import svgfacets
+from svgfacets.colors import css_color
+from svgfacets.hidden import covered
+from svgfacets.measure.oracle import draw_list
+from svgfacets.measure.seams import seam_counts
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-for folder in (ROOT, ROOT / "tests"):
-    if str(folder) not in sys.path:
-        sys.path.insert(0, str(folder))
 
-import numpy as np  # noqa: E402
-import shapely  # noqa: E402
-from shapely.geometry import Polygon  # noqa: E402
 
-import svgfacets  # noqa: E402
-from svgfacets.colors import css_color  # noqa: E402
-from svgfacets.hidden import covered  # noqa: E402
-from svgfacets.render import draw_list  # noqa: E402
-from svgfacets.measure.seams import seam_counts  # noqa: E402
+def tests_meshes():
+    """The generated hard meshes of tests/meshes.py, loaded from that one file by its path
+    (it is test data, not part of the package; nothing is added to ``sys.path``)."""
+    return SimpleNamespace(**runpy.run_path(str(ROOT / "tests" / "meshes.py")))
 
-import meshes  # noqa: E402
+
+meshes = tests_meshes()
 
 UNDERLAY = 0.5      # px, as svgfacets.svg.UNDERLAY_WIDTH
 

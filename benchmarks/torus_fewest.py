@@ -15,9 +15,9 @@ import dataclasses
 import sys
 import time
 
-from svgfacets import bench
-from svgfacets.reference import reference
-from svgfacets.render import resolve_tolerances
+from svgfacets import tolerance as tolerances
+from svgfacets.measure import bench
+from svgfacets.measure.reference import reference
 from svgfacets.shapes import torus
 
 
@@ -27,7 +27,7 @@ def main(argv=None) -> None:
     tolerance = float(argv[1]) if len(argv) > 1 else 0.5
     canvas = dataclasses.replace(bench.sweep_canvas(size), precision=None)
     scene = bench.torus_scene(size, 8).replace(shapes=(torus(tolerance=tolerance),), canvas=canvas)
-    resolved = resolve_tolerances(scene)
+    resolved = tolerances.resolve(scene)
     chosen = resolved.shapes[0].steps
     ref, classifier, cache = reference(resolved), bench.Classifier(bench.probe(resolved)), {}
 
