@@ -66,8 +66,7 @@ def chosen_and_fewest(size, tolerance, alpha, azimuth):
 
     What fits is what leaves room for the rounding of corners to the SVG's
     grid (sqrt(2)/2 of its last decimal): the outline then stays within the
-    tolerance however the corners round. (benchmarks/sphere_fewest.py runs
-    this over more views.)
+    tolerance however the corners round.
     """
     scene = svgfacets.Scene([svgfacets.sphere(tolerance=tolerance)], canvas=svgfacets.Canvas(width=size, height=size),
                             camera=svgfacets.Camera(alpha=alpha, azimuth=azimuth))
