@@ -9,7 +9,6 @@ within 2 GB. Writes benchmarks/memory.md too.
 import json
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -17,7 +16,6 @@ ROOT = Path(__file__).resolve().parent.parent
 CHILD = r"""
 import json, resource, sys, time
 import svgfacets
-from svgfacets.render import Stats
 kind, value = sys.argv[1], sys.argv[2]
 if kind == "sphere":
     m, p = (int(v) for v in value.split("x"))
@@ -25,7 +23,7 @@ if kind == "sphere":
 else:
     scene = svgfacets.load_scene(value)
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-stats = Stats()
+stats = svgfacets.Stats()
 started = time.perf_counter()
 text = svgfacets.render(scene, stats=stats)
 seconds = time.perf_counter() - started
@@ -41,10 +39,11 @@ def measure(kind, value):
 
 
 def main():
-    rows = []
     gallery = sorted((ROOT / "gallery").glob("*.toml"))
     import svgfacets
-    largest = max(gallery, key=lambda p: sum(s.facet_count() for s in svgfacets.load_scene(p).shapes))
+    # Facets as made (tolerances resolved): a shape's own facet_count() is that of its
+    # default counts in tolerance mode.
+    largest = max(gallery, key=lambda p: svgfacets.prepare(svgfacets.load_scene(p)).made)
     cases = [("sphere 150 x 150 (default)", "sphere", "150x150"),
              ("sphere 300 x 300", "sphere", "300x300"),
              (f"largest gallery scene ({largest.stem})", "file", str(largest)),
