@@ -649,7 +649,7 @@ def visibility_section(cfg: Config, progress) -> str:
             "sphere, whose ground hides half of it, the pixels more than 1 px from a boundary of the exact "
             "picture whose class (page, shape, ground, shadow) differs. The painter's order draws the ground "
             "first, as the seed does.")
-    return table(headers, rows, ["---", "---"] + ["---:"] * 6 + ["---"]) + "\n\n" + note
+    return table(headers, rows, ["---", "---"] + ["---:"] * 7 + ["---"]) + "\n\n" + note
 
 
 # --------------------------------------------------------------------------- 5. precision
