@@ -177,6 +177,17 @@ def pad_corners(polygons: np.ndarray, width: int) -> np.ndarray:
     return np.concatenate([polygons, pad], axis=axis)
 
 
+def trim_repeats(polygons: np.ndarray) -> np.ndarray:
+    """``(n, k, d)`` polygons less the trailing corner columns that every one repeats.
+
+    Triangles stored as quads (a repeated last corner) become ``(n, 3, d)``:
+    the same polygons, with no zero-length edge to test. At least 3 corners stay.
+    """
+    while polygons.shape[1] > 3 and np.array_equal(polygons[:, -1], polygons[:, -2]):
+        polygons = polygons[:, :-1]
+    return polygons
+
+
 def stack_padded(polygons) -> np.ndarray:
     """A list of polygons of any corner counts ``(k_i, d)`` as one ``(n, K, d)`` array."""
     width = max(len(p) for p in polygons)

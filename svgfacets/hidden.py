@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import clip_halfspace, inward_halfplanes, pad_corners, signed_area2
+from .geometry import clip_halfspace, inward_halfplanes, pad_corners, signed_area2, trim_repeats
 from .pairs import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
@@ -221,7 +221,7 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
         polygon: where every polygon is apart, the drawing order no longer
         matters.
     """
-    polygons = np.asarray(polygons, dtype=np.float64)
+    polygons = trim_repeats(np.asarray(polygons, dtype=np.float64))
     m = len(polygons)
     state = np.full(m, WHOLE, dtype=np.int8)
     pairs = overlap_pairs(polygons) if m >= 2 and pairs is None else pairs

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .geometry import trim_repeats
+
 #: Candidate pairs examined at most by :func:`overlap_pairs`; beyond that it
 #: gives up (the exact order then falls back to the painter's).
 PAIR_BUDGET = 8_000_000
@@ -43,7 +45,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if n < 2:
         return empty
-    points = screen.astype(np.float64)
+    points = trim_repeats(screen.astype(np.float64))
     low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
     candidates = cell_candidates(low, high, slack)
     if candidates is None:
@@ -160,7 +162,8 @@ def _axes(points: np.ndarray):
 def _apart(axes, points, a, b, slack) -> np.ndarray:
     """Pairs ``(a[i], b[i])`` split by an edge normal of ``a[i]``: (m,) bool (as :func:`separated`)."""
     normals, low, high, usable = axes
-    other = np.einsum("mkd,mjd->mkj", normals[a], points[b])
+    n, p = normals[a], points[b]
+    other = n[:, :, None, 0] * p[:, None, :, 0] + n[:, :, None, 1] * p[:, None, :, 1]     # (m, edges, corners)
     apart = (high[a] <= other.min(axis=2) + slack) | (other.max(axis=2) <= low[a] + slack)
     return np.any(apart & usable[a], axis=1)
 

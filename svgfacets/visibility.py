@@ -31,7 +31,7 @@ import numpy as np
 
 from . import pairs as pairing
 from .geometry import (RELATIVE_TOLERANCE, clip_halfspace, depth_planes, inward_halfplanes, newell,
-                       signed_area2, stack_padded)
+                       signed_area2, stack_padded, trim_repeats)
 
 
 class TooManyPairs(RuntimeError):
@@ -136,7 +136,8 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
 
 def _pair_constraints(corners, screen, depth_of, a, b, tolerance):
     """Directed constraints ``behind[i] -> front[i]`` and crossing facets."""
-    overlap = _clip_convex(screen[a], screen[b])
+    flat = trim_repeats(screen)
+    overlap = _clip_convex(flat[a], flat[b])
     # Each facet's depth plane once, whatever the number of pairs it is in.
     involved = np.unique(np.concatenate([a, b]))
     planes = np.zeros((len(corners), 3))
