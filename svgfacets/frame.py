@@ -22,7 +22,7 @@ import numpy as np
 from .colors import hex_table
 from .facets import Facets, tessellate
 from .geometry import RELATIVE_TOLERANCE
-from .lighting import shade
+from .lighting import clamped, shade
 from .projection import View, fit_view
 from . import tolerance
 
@@ -92,7 +92,9 @@ def prepare(scene) -> Frame:
     # An open surface is seen from both sides: shade the side facing the eye.
     away = facets.two_sided & (facets.normal @ view.eye < 0)
     normal = np.where(away[:, None], -facets.normal, facets.normal)
-    facets = facets.replace(normal=normal, index=shade(normal, scene.light, view.eye))
+    # Each shape's rule for facets turned away from the light (unlit = "auto").
+    clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[facets.shape]
+    facets = facets.replace(normal=normal, index=shade(normal, scene.light, view.eye, clamp))
     precision = 1 if scene.canvas.precision is None else scene.canvas.precision
     palettes = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     shapes = scene.shapes

@@ -5,7 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 
-def shade(normals: np.ndarray, light, eye: np.ndarray) -> np.ndarray:
+def clamped(light, shape) -> bool:
+    """Whether ``shape``'s facets have their cosine clamped at 0 under ``light``.
+
+    ``unlit = "auto"`` takes the shape's ``auto_unlit``: ``"background"`` for
+    the seed's analytic shapes (the gallery keeps the seed's look), and
+    ``"ambient"`` for meshes, whose unlit parts would otherwise vanish into
+    the background and cut holes in their silhouette.
+    """
+    rule = getattr(shape, "auto_unlit", "background") if light.unlit == "auto" else light.unlit
+    return rule == "ambient"
+
+
+def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray:
     """Ramp index per facet.
 
     Parameters
@@ -18,6 +30,12 @@ def shade(normals: np.ndarray, light, eye: np.ndarray) -> np.ndarray:
         ``unlit`` (``"background"`` or ``"ambient"``).
     eye : (3,) float
         Unit vector towards the eye.
+    clamp : bool or (n,) bool, optional
+        Facets whose cosine is clamped at 0 (the ``"ambient"`` rule); the
+        others follow the ``"background"`` rule. By default, from
+        ``light.unlit`` alone (``"auto"`` then means the seed's
+        ``"background"``); :func:`svgfacets.frame.prepare` passes each
+        facet's shape's rule (:func:`clamped`).
 
     Returns
     -------
@@ -33,18 +51,17 @@ def shade(normals: np.ndarray, light, eye: np.ndarray) -> np.ndarray:
     """
     s = np.asarray(light.direction, dtype=float)
     cosine = normals @ s
-    if light.unlit == "ambient":
-        index = _trunc(light.ambient + light.diffuse * np.maximum(cosine, 0.0))
-    else:
-        index = _trunc(light.ambient + light.diffuse * cosine)
+    if clamp is None:
+        clamp = light.unlit == "ambient"
+    clamp = np.broadcast_to(np.asarray(clamp, dtype=bool), cosine.shape)
+    index = _trunc(light.ambient + light.diffuse * np.where(clamp, np.maximum(cosine, 0.0), cosine))
     reflected = 2 * cosine[:, None] * normals - s
     mirror = reflected @ eye
     threshold = light.specular_threshold
     gain = light.specular_gain / max(1.0 - threshold, 1e-12)
     lit = (cosine > 0) & (mirror > threshold) & (index >= light.background_index)
     index = np.where(lit, _trunc(index + (mirror - threshold) * gain), index)
-    if light.unlit == "background":
-        index = np.where(index < light.background_index, light.background_index, index)
+    index = np.where(~clamp & (index < light.background_index), light.background_index, index)
     return np.clip(index, 0, 255).astype(np.int64)
 
 

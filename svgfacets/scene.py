@@ -27,6 +27,10 @@ SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 #: facets' own order, e.g. the pyramids' recursion).
 ORDERS = ("auto", "exact", "painter", "given")
 
+#: What a facet whose index ``ambient + diffuse * cos`` falls below the
+#: background index becomes (:class:`Light`, :func:`svgfacets.lighting.clamped`).
+UNLIT = ("auto", "background", "ambient")
+
 
 def _set(obj, name, value):
     object.__setattr__(obj, name, value)
@@ -97,6 +101,10 @@ class Light:
     the ramp's colour at that index, which for the red ramp is the seed's
     background ``co[20]`` (``unlit = "background"``, the seed's rule), or
     has its cosine clamped at 0 (``unlit = "ambient"``, the seed's torus).
+    ``unlit = "auto"`` (the default) is ``"background"`` for the seed's
+    analytic shapes and ``"ambient"`` for meshes, so that no visible part
+    of a mesh takes the background colour
+    (:func:`svgfacets.lighting.clamped`).
     """
 
     direction: tuple = (0.0, -1.0, 1.0)
@@ -105,7 +113,7 @@ class Light:
     specular_threshold: float = 0.92
     specular_gain: float = 55.0
     background_index: int = 20
-    unlit: str = "background"
+    unlit: str = "auto"
 
     def __post_init__(self):
         direction = vector(self.direction, "direction", 3)
@@ -122,7 +130,7 @@ class Light:
             raise SceneError("specular_threshold", "must be < 1 (the highlight needs a cone), got 1.0")
         _set(self, "specular_gain", number(self.specular_gain, "specular_gain", low=0, high=255))
         _set(self, "background_index", number(self.background_index, "background_index", low=0, high=255, integer=True))
-        _set(self, "unlit", choice(self.unlit, "unlit", ("background", "ambient")))
+        _set(self, "unlit", choice(self.unlit, "unlit", UNLIT))
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,7 @@ class Shape:
 
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
+    auto_unlit = "background"   # the rule unlit = "auto" takes (svgfacets.lighting.clamped)
 
     def for_zoom(self, zoom: float, light) -> "Shape":
         """The shape with step counts chosen for ``tolerance`` at ``zoom`` px per unit.
@@ -491,6 +492,10 @@ class Mesh(Shape):
     vertices: object = ()
     faces: object = ()
     closed: object = True
+
+    #: Under ``unlit = "auto"``: the cosine clamped at 0, so that no visible
+    #: facet takes the background colour (:func:`svgfacets.lighting.clamped`).
+    auto_unlit = "ambient"
 
     def __post_init__(self):
         self._check_common()

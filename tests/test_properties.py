@@ -72,7 +72,7 @@ SCENES = st.fixed_dictionaries(
             optional={"zoom": real(1, 100), "origin": vector(2, 0, 160)}),
         "light": st.fixed_dictionaries(
             {"direction": DIRECTIONS},
-            optional={"unlit": st.sampled_from(["background", "ambient"]), "ambient": real(0, 60)}),
+            optional={"unlit": st.sampled_from(["auto", "background", "ambient"]), "ambient": real(0, 60)}),
         "shape": st.lists(st.one_of(SPHERES, TORI), min_size=1, max_size=3),
     },
     optional={"ground": st.fixed_dictionaries(

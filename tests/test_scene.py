@@ -53,7 +53,7 @@ def test_light_defaults():
     assert light.specular_threshold == 0.92
     assert light.specular_gain == 55.0
     assert light.background_index == 20
-    assert light.unlit == "background"
+    assert light.unlit == "auto"
 
 
 def test_ground_defaults():

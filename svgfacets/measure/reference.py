@@ -75,7 +75,7 @@ from ..colors import parse_color
 from ..expression import as_function
 from ..frame import prepare
 from ..geometry import rotation
-from ..lighting import shade
+from ..lighting import clamped, shade
 from ..projection import View
 from ..shadow import HORIZON
 
@@ -280,7 +280,7 @@ class _Scene:
             normal = tracer.normal(point)
             if tracer.two_sided:
                 normal = np.where((normal @ self.eye < 0)[:, None], -normal, normal)
-            index[mine] = shade(normal, self.scene.light, self.eye)
+            index[mine] = shade(normal, self.scene.light, self.eye, clamped(self.scene.light, self.scene.shapes[k]))
             rgb[mine] = self.palettes[k][index[mine]]
         depth = np.where(owner >= 0, best, np.where(ground, best, np.inf))
         return index, owner, ground, shadow, depth, rgb
