@@ -7,11 +7,13 @@ import math
 import sys
 import time
 import traceback
+import warnings
 from pathlib import Path
 
 from . import __version__
 from .render import Stats, render
 from .meshfile import is_mesh_file
+from .ordering import PairBudgetWarning
 from .scene import gallery_scenes, load_scene, mesh_scene, seed_scene
 from .validate import SceneError
 from .writer import OutputError, check_output, write_output
@@ -118,9 +120,16 @@ def render_command(args) -> int:
     stats = Stats()
     started = time.perf_counter()
     try:
-        text = render(scene, None if to_stdout else args.output, stats=stats, scale=args.scale)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PairBudgetWarning)
+            text = render(scene, None if to_stdout else args.output, stats=stats, scale=args.scale)
     except SceneError as error:               # found while rendering: name the file too
         raise SceneError(error.key, error.message, error.file or args.scene) from None
+    for warning in caught:                    # the picture is written; say what it gave up
+        if issubclass(warning.category, PairBudgetWarning):
+            print(f"svgfacets: warning: {warning.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
     if to_stdout:
         sys.stdout.write(text)
     if args.verbose:

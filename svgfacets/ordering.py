@@ -3,10 +3,12 @@ sort and the dispatch to the exact order, as index arrays and batches."""
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import pairs as pairing
 from .facets import Facets
 from .geometry import clip_above
 from .pairs import overlap_pairs
@@ -70,6 +72,9 @@ class Batch:
         The overlapping facets found (``a < b``); ``None`` when not known.
     method : str
         How the batch was ordered (for ``<desc>`` and ``-v``).
+    shortfall : (needed, budget) or None
+        When the exact order fell back to the painter's: the candidate pairs
+        it would examine (``None`` if not counted) and the pair budget.
     """
 
     facets: Facets
@@ -78,6 +83,11 @@ class Batch:
     parents: np.ndarray
     pairs: tuple | None
     method: str
+    shortfall: tuple | None = None
+
+
+class PairBudgetWarning(RuntimeWarning):
+    """The exact order needed more candidate pairs than the pair budget and fell back to the painter's."""
 
 
 @dataclass(frozen=True)
@@ -104,8 +114,18 @@ def arrange(frame) -> Arrangement:
     facets = frame.facets
     visible = cull(facets.normal, frame.view.eye, ~facets.two_sided)
     sides, slot = ground_sides(frame, facets.take(visible))
-    return Arrangement([order(frame, side) for side in sides], slot, int((~visible).sum()),
-                       bool(frame.view.eye[2] >= 0))
+    batches = [order(frame, side) for side in sides]
+    short = [batch.shortfall for batch in batches if batch.shortfall is not None]
+    if short:                                   # one warning for the render, however many sides fell back
+        counts = [needed for needed, _ in short if needed is not None]
+        limit = short[0][1]
+        need = f"{max(counts):,} candidate pairs" if counts else f"more than {limit:,} candidate pairs"
+        warnings.warn(
+            f"the exact order fell back to the painter's (sorted by mean depth, which can be wrong where "
+            f"facets interleave): it would examine {need} of overlapping facets, over the pair budget "
+            f"of {limit:,}; raise it with pair_budget = {max(counts, default=limit + 1)} in the scene "
+            "file or the environment variable SVGFACETS_MAX_PAIRS", PairBudgetWarning, stacklevel=3)
+    return Arrangement(batches, slot, int((~visible).sum()), bool(frame.view.eye[2] >= 0))
 
 
 def ground_sides(frame, facets: Facets) -> tuple[list, int]:
@@ -157,21 +177,27 @@ def order(frame, facets: Facets) -> Batch:
                      "cull (one closed convex shape)")
     if scene.order in ("painter", "given"):
         sequence = painter(view.depth(facets.corners).mean(axis=1)) if scene.order == "painter" else np.arange(n)
-        pairs = overlap_pairs(frame.to_units(facets.corners))
+        with pairing.budget(scene.pair_budget):
+            pairs = overlap_pairs(frame.to_units(facets.corners))
         free = np.zeros(n, dtype=bool) if pairs is None else ~np.isin(np.arange(n), np.concatenate(pairs))
         kept = sequence[~free[sequence]]
         name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
         return Batch(facets, free, facets.corners[kept], kept, pairs,
                      f"{name}; {int((~free).sum())} of {n} facets overlap others")
     try:
-        ordered = exact_order(facets.corners, view.project(facets.corners), facets.normal, view.eye,
-                              view.depth, frame.size)
-    except TooManyPairs as error:
+        with pairing.budget(scene.pair_budget) as tally:
+            ordered = exact_order(facets.corners, view.project(facets.corners), facets.normal, view.eye,
+                                  view.depth, frame.size)
+    except TooManyPairs:
+        need = (f"{tally.needed:,} candidate pairs" if tally.needed is not None
+                else f"more than {tally.limit:,} candidate pairs")
+        over = f"{need} of overlapping facets, over the pair budget of {tally.limit:,}"
         if scene.order == "exact":
-            raise SceneError("order", f"'exact' would examine {error}; use order = 'painter' or 'auto'") from None
+            raise SceneError("order", f"'exact' would examine {over}; raise pair_budget (or the environment "
+                                      "variable SVGFACETS_MAX_PAIRS), or use order = 'painter' or 'auto'") from None
         sequence = painter(view.depth(facets.corners).mean(axis=1))
         return Batch(facets, np.zeros(n, bool), facets.corners[sequence], sequence, None,
-                     f"painter (exact skipped: {error})")
+                     f"painter (exact skipped: {over})", (tally.needed, tally.limit))
     drawn = int(ordered.free.sum()) + len(ordered.parents)
     return Batch(facets, ordered.free, ordered.polygons, ordered.parents, ordered.overlaps,
                  f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "

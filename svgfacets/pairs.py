@@ -9,11 +9,67 @@ each candidate is settled by the separating-axis test.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+from dataclasses import dataclass
+
 import numpy as np
 
+from .validate import environment_budget
+
 #: Candidate pairs examined at most by :func:`overlap_pairs`; beyond that it
-#: gives up (the exact order then falls back to the painter's).
+#: gives up (the exact order then falls back to the painter's). The default
+#: of :func:`pair_budget`: the environment variable ``SVGFACETS_MAX_PAIRS``
+#: and the scene key ``pair_budget`` replace it.
 PAIR_BUDGET = 8_000_000
+
+
+@dataclass
+class Tally:
+    """The budget of the pairs counted inside :func:`budget`, and, when a
+    count went over it, the fewest candidates that would have done (``needed``)."""
+
+    limit: int
+    needed: int | None = None
+
+
+_TALLY: contextvars.ContextVar = contextvars.ContextVar("svgfacets_pair_tally", default=None)
+
+
+def pair_budget(scene_value: int | None = None) -> int:
+    """The pair budget in force: the scene's ``pair_budget`` if given, else
+    ``SVGFACETS_MAX_PAIRS``, else :data:`PAIR_BUDGET`."""
+    if scene_value is not None:
+        return scene_value
+    value = environment_budget("SVGFACETS_MAX_PAIRS", low=1)
+    return PAIR_BUDGET if value is None else value
+
+
+@contextlib.contextmanager
+def budget(scene_value: int | None = None):
+    """Count the pairs of the block against :func:`pair_budget`; yields its :class:`Tally`."""
+    tally = Tally(pair_budget(scene_value))
+    token = _TALLY.set(tally)
+    try:
+        yield tally
+    finally:
+        _TALLY.reset(token)
+
+
+def _limit() -> int:
+    tally = _TALLY.get()
+    return pair_budget() if tally is None else tally.limit
+
+
+def _over(count: int) -> bool:
+    """Whether ``count`` candidates exceed the budget; if so, noted in the tally."""
+    limit = _limit()
+    if count <= limit:
+        return False
+    tally = _TALLY.get()
+    if tally is not None:
+        tally.needed = count if tally.needed is None else min(tally.needed, count)
+    return True
 #: Candidate pairs tested at a time (the separating-axis test needs about
 #: 300 bytes a pair).
 CHUNK = 250_000
@@ -37,7 +93,8 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
     grid, a sweep over x intervals. Each is settled by the separating-axis
     test on both facets' edge normals: exact for convex facets, conservative
     otherwise. Returns ``(a, b)`` with ``a < b``, sorted, or ``None`` when
-    more than :data:`PAIR_BUDGET` candidates would be examined.
+    more than :func:`pair_budget` candidates would be examined (inside
+    :func:`budget`, its tally then holds how many would do).
     """
     n = len(screen)
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
@@ -91,7 +148,7 @@ def _cell_pairs(low, high, slack, cell):
     across = last - first + 1                                    # (n, 2) cells per axis
     per_facet = across[:, 0] * across[:, 1]
     records = int(per_facet.sum())
-    if records > PAIR_BUDGET:
+    if records > _limit():
         return None                             # (the sweep then counts its own candidates)
     owner = np.repeat(np.arange(n), per_facet)
     local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
@@ -108,7 +165,7 @@ def _cell_pairs(low, high, slack, cell):
     end = np.repeat(starts + size, size)                        # each record's group end
     later = end - np.arange(records) - 1                        # records after it in its cell
     total = int(later.sum())
-    if total > PAIR_BUDGET:
+    if _over(max(total, records)):
         return None
     i = np.repeat(np.arange(records), later)
     j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
@@ -130,7 +187,7 @@ def sweep_candidates(low, high, slack):
     reach = np.searchsorted(sorted_low, high[order, 0] - slack, side="left")
     counts = np.maximum(reach - np.arange(n) - 1, 0)
     total = int(counts.sum())
-    if total > PAIR_BUDGET:
+    if _over(total):
         return None
     first = np.repeat(np.arange(n), counts)
     second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))

@@ -17,7 +17,8 @@ import numpy as np
 from . import colors, meshfile
 from .geometry import rotation
 from .shapes import KINDS, Mesh, Shape, Sphere, make
-from .validate import SceneError, boolean, check_budget, choice, number, text, unknown_keys, vector
+from .validate import (BudgetError, SceneError, boolean, check_budget, choice, environment_budget, number, text,
+                       unknown_keys, vector)
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
@@ -198,6 +199,12 @@ class Animation:
 class Scene:
     """Shapes, canvas, camera, light and an optional ground.
 
+    ``pair_budget``: the most candidate pairs of overlapping facets the exact
+    order examines before it falls back to the painter's (with a
+    :class:`svgfacets.ordering.PairBudgetWarning`); ``None`` takes the
+    environment variable ``SVGFACETS_MAX_PAIRS``, else 8,000,000
+    (:func:`svgfacets.pairs.pair_budget`).
+
     >>> import svgfacets
     >>> scene = svgfacets.Scene([svgfacets.sphere(meridians=24, parallels=12)])
     >>> svgfacets.render(scene).startswith("<?xml")
@@ -211,6 +218,7 @@ class Scene:
     ground: Ground | None = None
     order: str = "auto"
     animation: object = None
+    pair_budget: int | None = None
 
     def __post_init__(self):
         shapes = tuple(self.shapes) if not isinstance(self.shapes, Shape) else (self.shapes,)
@@ -225,6 +233,10 @@ class Scene:
         if self.ground is not None and not isinstance(self.ground, Ground):
             raise SceneError("ground", "must be a Ground or None")
         choice(self.order, "order", ORDERS)
+        if self.pair_budget is not None:
+            _set(self, "pair_budget", number(self.pair_budget, "pair_budget", low=1, integer=True))
+        else:
+            environment_budget("SVGFACETS_MAX_PAIRS", low=1)       # a bad value fails here, before any work
         if self.animation is not None and not isinstance(self.animation, Animation):
             raise SceneError("animation", "must be an Animation or None")
 
@@ -333,7 +345,7 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
     ``closed`` is ``"auto"`` unless given.
     """
     try:
-        unknown_keys(data, list(TABLES) + ["shape", "order", "animation"], "")
+        unknown_keys(data, list(TABLES) + ["shape", "order", "animation", "pair_budget"], "")
         parts = {}
         for name, cls in TABLES.items():
             if name not in data:
@@ -365,8 +377,9 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
                 shapes.append(make(kind, params))
             except SceneError as error:
                 raise error.within(where) from None
-        if "order" in data:
-            parts["order"] = data["order"]
+        for key in ("order", "pair_budget"):
+            if key in data:
+                parts[key] = data[key]
         if "animation" in data:
             table = data["animation"]
             if not isinstance(table, dict):
@@ -382,5 +395,7 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
             if error.key == "shapes":           # the scene-wide budget: the file's key is [[shape]]
                 raise SceneError("shape", error.message) from None
             raise
+    except BudgetError as error:            # an environment variable, not a key of the file
+        raise BudgetError(error.message, file or error.file, key=error.key) from None
     except SceneError as error:
         raise SceneError(error.key, error.message, file or error.file) from None

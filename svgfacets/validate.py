@@ -42,20 +42,33 @@ class SceneError(ValueError):
 
 def facet_budget() -> int:
     """The facet budget in force: ``SVGFACETS_MAX_FACETS`` or the default."""
-    value = os.environ.get("SVGFACETS_MAX_FACETS")
+    value = environment_budget("SVGFACETS_MAX_FACETS")
+    return DEFAULT_FACET_BUDGET if value is None else value
+
+
+def environment_budget(name: str, low: int | None = None) -> int | None:
+    """The integer in the environment variable ``name`` (at least ``low``), or ``None`` when unset.
+
+    A bad value raises a :class:`BudgetError` naming the variable.
+    """
+    value = os.environ.get(name)
     if value is None:
-        return DEFAULT_FACET_BUDGET
+        return None
     try:
-        return int(value)
+        number = int(value)
     except ValueError:
-        raise BudgetError(f"the environment variable SVGFACETS_MAX_FACETS must be an integer, got {value!r}") from None
+        raise BudgetError(f"the environment variable {name} must be an integer, got {value!r}", key=name) from None
+    if low is not None and number < low:
+        raise BudgetError(f"the environment variable {name} must be an integer >= {low}, got {value!r}", key=name)
+    return number
 
 
 class BudgetError(SceneError):
-    """A bad ``SVGFACETS_MAX_FACETS``: not a key of the scene, so no key path."""
+    """A bad budget variable (``SVGFACETS_MAX_FACETS``, ``SVGFACETS_MAX_PAIRS``):
+    not a key of the scene, so no key path."""
 
-    def __init__(self, message: str, file: str | None = None):
-        super().__init__("SVGFACETS_MAX_FACETS", message, file)
+    def __init__(self, message: str, file: str | None = None, key: str = "SVGFACETS_MAX_FACETS"):
+        super().__init__(key, message, file)
 
     def __str__(self) -> str:
         return self.message

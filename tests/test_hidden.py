@@ -164,6 +164,7 @@ def test_over_the_pair_budget_nothing_is_searched_but_the_ground_still_hides(mon
     scene = svgfacets.load_scene(_gallery("17-sunk-sphere.toml")).replace(
         canvas=svgfacets.Canvas(width=160, height=160), shapes=(svgfacets.torus(center=(0, 0, -1), steps=[24, 12]),))
     stats = Stats()
-    svgfacets.render(scene, stats=stats)
+    with pytest.warns(svgfacets.ordering.PairBudgetWarning):
+        svgfacets.render(scene, stats=stats)
     assert "below the ground: painter (exact skipped" in stats.order
     assert stats.hidden > 0                 # facets below the ground, under it
