@@ -126,7 +126,7 @@ def clip_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None =
     A crossing point is interpolated from the corner of lower value towards
     the higher one, so two facets sharing an edge get bit-identical cuts.
     """
-    n, k, _ = polygons.shape
+    n, k, d = polygons.shape
     start, end = polygons, np.roll(polygons, -1, axis=1)
     s_value, e_value = values, np.roll(values, -1, axis=1)
     s_in, e_in = s_value >= 0, e_value >= 0
@@ -139,19 +139,64 @@ def clip_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None =
     cut = low + t[..., None] * (high - low)
     # Per edge (start -> end) up to two points: the start if inside, then the
     # crossing if the edge crosses (an outside start contributes just that).
-    first = np.where(s_in[..., None], start, cut)
-    first_ok = s_in | (s_in != e_in)
-    second_ok = s_in & ~e_in
-    points = np.stack([first, cut], axis=2).reshape(n, 2 * k, -1)
-    valid = np.stack([first_ok, second_ok], axis=2).reshape(n, 2 * k)
-    order = np.argsort(~valid, axis=1, kind="stable")
-    points = np.take_along_axis(points, order[..., None], axis=1)
+    points = np.empty((n, k, 2, d))
+    points[:, :, 0] = np.where(s_in[..., None], start, cut)
+    points[:, :, 1] = cut
+    valid = np.empty((n, k, 2), dtype=bool)
+    valid[:, :, 0] = s_in | (s_in != e_in)
+    valid[:, :, 1] = s_in & ~e_in
+    points, valid = points.reshape(n, 2 * k, d), valid.reshape(n, 2 * k)
     count = valid.sum(axis=1)
-    points = np.where((count == 0)[:, None, None], polygons[:, :1], points)
-    last = np.take_along_axis(points, np.maximum(count - 1, 0)[:, None, None], axis=1)
-    slots = np.arange(2 * k)[None, :] >= np.maximum(count, 1)[:, None]
-    points = np.where(slots[..., None], last, points)
-    return points[:, :width or max(1, int(count.max()))], count
+    kept = _pack(points, valid, count, 2 * k)
+    kept[count == 0] = polygons[count == 0, :1]
+    return kept[:, :width or max(1, int(count.max(initial=0)))], count
+
+
+def split_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None = None):
+    """Both sides of each polygon at once: ``(inside, inside_count, outside, outside_count)``.
+
+    The part where the affine ``values`` are >= 0 and the part where they
+    are <= 0, as :func:`clip_halfspace` gives each, sharing the crossing
+    points: the two parts meet along bit-identical cuts.
+    """
+    n, k, d = polygons.shape
+    start, end = polygons, np.roll(polygons, -1, axis=1)
+    s_value, e_value = values, np.roll(values, -1, axis=1)
+    lower = s_value <= e_value
+    low = np.where(lower[..., None], start, end)
+    high = np.where(lower[..., None], end, start)
+    low_value = np.where(lower, s_value, e_value)
+    span = np.abs(e_value - s_value)
+    t = np.divide(-low_value, span, out=np.zeros_like(span), where=span > 0)
+    cut = low + t[..., None] * (high - low)
+    halves = []
+    for s_in, e_in in ((s_value >= 0, e_value >= 0), (s_value <= 0, e_value <= 0)):
+        points = np.empty((n, k, 2, d))
+        points[:, :, 0] = np.where(s_in[..., None], start, cut)
+        points[:, :, 1] = cut
+        valid = np.empty((n, k, 2), dtype=bool)
+        valid[:, :, 0] = s_in | (s_in != e_in)
+        valid[:, :, 1] = s_in & ~e_in
+        points, valid = points.reshape(n, 2 * k, d), valid.reshape(n, 2 * k)
+        count = valid.sum(axis=1)
+        kept = _pack(points, valid, count, 2 * k)
+        kept[count == 0] = polygons[count == 0, :1]
+        halves += [kept[:, :width or max(1, int(count.max(initial=0)))], count]
+    return tuple(halves)
+
+
+def _pack(points: np.ndarray, valid: np.ndarray, count: np.ndarray, width: int) -> np.ndarray:
+    """Each row's valid points moved to its front, in order, the rest repeating the
+    last of them: ``(n, width, d)``. A scatter by running counts (flat indices), no sort."""
+    n, slots, d = points.shape
+    flat = valid.ravel()
+    destination = (np.arange(n)[:, None] * width + np.cumsum(valid, axis=1) - 1).ravel()[flat]
+    packed = np.zeros((n * width, d))
+    packed[destination] = points.reshape(-1, d)[flat]
+    packed = packed.reshape(n, width, d)
+    last = packed[np.arange(n), np.maximum(count - 1, 0)]
+    tail = np.arange(width)[None, :] >= np.maximum(count, 1)[:, None]
+    return np.where(tail[..., None], last[:, None, :], packed)
 
 
 def clip_above(polygons: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import clip_halfspace, inward_halfplanes, pad_corners, signed_area2, trim_repeats
+from .geometry import _pack, clip_halfspace, inward_halfplanes, pad_corners, signed_area2, split_halfspace, trim_repeats
 from .pairs import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
@@ -427,9 +427,8 @@ def _subtract(pieces, owner, occluders, speck):
     out_pieces, out_owner = [untouched], [kept_owner]
     for e in range(occluders.shape[1] if q else 0):
         values = (remaining * normal[:, None, e]).sum(-1) + offset[:, e, None]
-        both, _ = clip_halfspace(np.concatenate([remaining, remaining]), np.concatenate([-values, values]),
-                                 width=2 * remaining.shape[1])
-        beyond, remaining = both[:q], _compact(both[q:])
+        remaining, _, beyond, _ = split_halfspace(remaining, values, width=2 * remaining.shape[1])
+        remaining = _compact(remaining)
         keep = proper[:, e] & (np.abs(0.5 * signed_area2(beyond)) > speck)
         out_pieces.append(_compact(beyond[keep]))
         out_owner.append(owner[keep])
@@ -442,12 +441,8 @@ def _compact(polygons: np.ndarray) -> np.ndarray:
     """Drop corners equal to the one before them, and the columns then unused."""
     if len(polygons) == 0:
         return polygons[:, :3]
-    repeat = np.zeros(polygons.shape[:2], dtype=bool)
-    repeat[:, 1:] = np.all(polygons[:, 1:] == polygons[:, :-1], axis=-1)
-    order = np.argsort(repeat, axis=1, kind="stable")
-    packed = np.take_along_axis(polygons, order[..., None], axis=1)
-    count = (~repeat).sum(axis=1)
-    last = np.take_along_axis(packed, (count - 1)[:, None, None], axis=1)
-    slots = np.arange(polygons.shape[1])[None, :] >= count[:, None]
-    packed = np.where(slots[..., None], last, packed)
-    return packed[:, :max(3, int(count.max()))]
+    keep = np.ones(polygons.shape[:2], dtype=bool)
+    keep[:, 1:] = np.any(polygons[:, 1:] != polygons[:, :-1], axis=-1)
+    count = keep.sum(axis=1)
+    width = max(3, int(count.max()))
+    return _pack(polygons, keep, count, polygons.shape[1])[:, :width]

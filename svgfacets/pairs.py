@@ -165,6 +165,11 @@ def _cell_pairs(low, high, slack, cell, count=False):
     cx -= cx.min()
     cy -= cy.min()
     key = cy * (int(cx.max()) + 1) + cx
+    if count and int(key.max()) < 16 * records + 1_000_000:
+        # Only the count: pairs per cell from the cells' sizes, no sort.
+        sizes = np.bincount(key)
+        total = int((sizes * (sizes - 1) // 2).sum())
+        return None if _over(max(total, records)) else total + records
     order = np.argsort(key, kind="stable")
     key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
     starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
