@@ -5,22 +5,18 @@
 * ``gallery/22-torus-knot.off``: a (2, 3) torus knot tube, 120 x 10
   vertices, 2,400 triangles, closed and non-convex (the tube passes in
   front of itself), for 22-mesh-lit-everywhere.toml. Built by the tube of
-  tests/meshes.py (a rotation-minimising frame along the curve).
+  svgfacets/measure/meshes.py (a rotation-minimising frame along the curve).
 """
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-if str(ROOT / "tests") not in sys.path:
-    sys.path.insert(0, str(ROOT / "tests"))
-
-import meshes  # noqa: E402
+from svgfacets.measure import meshes
 
 
 def torus_knot(p=2, q=3, along=120, around=10, radius=0.45):

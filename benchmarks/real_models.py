@@ -13,7 +13,7 @@ Y-up coordinates (cow, beetle-alt) are turned Z-up (svgfacets' up), so the
 default camera looks at them from above their side. Each becomes one
 ``svgfacets.mesh(..., closed=False)`` (two-sided: the scans are not
 verified watertight; the table gives each mesh's boundary edges) on an
-800 x 800 canvas; the generated meshes (tests/meshes.py) are rebuilt at 800 px.
+800 x 800 canvas; the generated meshes (svgfacets/measure/meshes.py) are rebuilt at 800 px.
 
 matplotlib gets the same triangles (the facets that svgfacets keeps, zero
 areas dropped), coloured by svgfacets' own shading of each facet (ramp
@@ -39,30 +39,23 @@ import argparse
 import cProfile
 import io
 import pstats
-import runpy
 import statistics
 import sys
 import time
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 
 import svgfacets
+from svgfacets.scene import mesh_scene
 from svgfacets.measure.oracle import wrong_pixels_against_zbuffer
+from svgfacets.measure import meshes
 from svgfacets.measure.seams import seam_counts
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
 
-def tests_meshes():
-    """The generated hard meshes of tests/meshes.py, loaded from that one file by its path
-    (it is test data, not part of the package; nothing is added to ``sys.path``)."""
-    return SimpleNamespace(**runpy.run_path(str(ROOT / "tests" / "meshes.py")))
-
-
-meshes = tests_meshes()
 
 MODELS_DIR = Path("/work/shared/models")
 MODELS = ("cow", "alligator", "beetle-alt")
@@ -102,11 +95,10 @@ def boundary_edges(faces) -> int:
 
 
 def model_scene(name: str, folder: Path):
-    vertices, faces = read_obj(folder / f"{name}.obj")
-    if name in Y_UP:
-        vertices = np.stack([vertices[:, 0], -vertices[:, 2], vertices[:, 1]], axis=1)
-    scene = svgfacets.Scene([svgfacets.mesh(vertices, faces, closed=False)],
-                            canvas=svgfacets.Canvas(width=SIZE, height=SIZE))
+    """The scene ``svgfacets render NAME.obj`` builds (closed = "auto", +y turned up),
+    less its ground, which matplotlib does not draw."""
+    _, faces = read_obj(folder / f"{name}.obj")
+    scene = mesh_scene(folder / f"{name}.obj").replace(ground=None, canvas=svgfacets.Canvas(width=SIZE, height=SIZE))
     return scene, len(faces), boundary_edges(faces)
 
 

@@ -5,7 +5,7 @@ Run from the repository root (needs shapely, for this experiment only)::
     pip install shapely
     python benchmarks/seam_cause.py          # ~1 min; writes benchmarks/seam_cause.md
 
-For each hard mesh of tests/meshes.py, the drawn polygons of the render
+For each hard mesh of svgfacets/measure/meshes.py, the drawn polygons of the render
 (:func:`svgfacets.measure.oracle.draw_list`: screen px, colours, drawing order) are
 written as SVGs of one ``<path>`` per polygon, in that order, in variants:
 
@@ -30,10 +30,8 @@ lies under the visible facets' shared edges: partly hidden polygons.
 
 from __future__ import annotations
 
-import runpy
 import sys
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import shapely
@@ -43,19 +41,13 @@ import svgfacets
 from svgfacets.colors import css_color
 from svgfacets.hidden import covered
 from svgfacets.measure.oracle import draw_list
+from svgfacets.measure import meshes
 from svgfacets.measure.seams import seam_counts
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
 
-def tests_meshes():
-    """The generated hard meshes of tests/meshes.py, loaded from that one file by its path
-    (it is test data, not part of the package; nothing is added to ``sys.path``)."""
-    return SimpleNamespace(**runpy.run_path(str(ROOT / "tests" / "meshes.py")))
-
-
-meshes = tests_meshes()
 
 UNDERLAY = 0.5      # px, as svgfacets.svg.UNDERLAY_WIDTH
 
@@ -148,7 +140,7 @@ def main() -> int:
     keys = list(next(iter(rows.values()))["counts"])
     lines = ["# Seam cause experiment (issue 11)", "",
              "Written by `python benchmarks/seam_cause.py` (its docstring says what each variant is). "
-             "Seam pixels by svgfacets/measure/seams.py, as `32 levels / 8 levels`; tests/meshes.py scenes, 180 px.", "",
+             "Seam pixels by svgfacets/measure/seams.py, as `32 levels / 8 levels`; svgfacets/measure/meshes.py scenes, 180 px.", "",
              "| mesh | polygons | fully hidden | of which hidden.py misses | partly hidden | "
              + " | ".join(keys) + " |",
              "|---|---:|---:|---:|---:|" + "---:|" * len(keys)]

@@ -1,6 +1,6 @@
 """How much of a mesh's visible area takes the background index, by ``unlit`` rule.
 
-For each hard mesh of tests/meshes.py and three light directions, the
+For each hard mesh of svgfacets/measure/meshes.py and three light directions, the
 share of the pixels inside the silhouette (a 4x z-buffer of the render's
 own facets, :mod:`svgfacets.measure.oracle`) whose nearest facet has the
 ramp's colour at the background index: under the seed's rule
@@ -13,21 +13,17 @@ it should be none.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-for folder in (ROOT, ROOT / "tests"):
-    if str(folder) not in sys.path:
-        sys.path.insert(0, str(folder))
 
 import numpy as np  # noqa: E402
 
 import svgfacets  # noqa: E402
 from svgfacets.measure.oracle import draw_list, zbuffer  # noqa: E402
 
-import meshes  # noqa: E402
+from svgfacets.measure import meshes  # noqa: E402
 
 LIGHTS = {"default [0, -1, 1]": (0.0, -1.0, 1.0), "side [1, -1, 0]": (1.0, -1.0, 0.0),
           "behind [1, 1, 1]": (1.0, 1.0, 1.0)}

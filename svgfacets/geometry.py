@@ -126,17 +126,43 @@ def clip_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None =
     A crossing point is interpolated from the corner of lower value towards
     the higher one, so two facets sharing an edge get bit-identical cuts.
     """
-    n, k, d = polygons.shape
+    start, cut, s_value, e_value = _crossings(polygons, values)
+    return _side(polygons, start, cut, s_value >= 0, e_value >= 0, width)
+
+
+def split_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None = None):
+    """Both sides of each polygon at once: ``(inside, inside_count, outside, outside_count)``.
+
+    The part where the affine ``values`` are >= 0 and the part where they
+    are <= 0, as :func:`clip_halfspace` gives each, sharing the crossing
+    points: the two parts meet along bit-identical cuts.
+    """
+    start, cut, s_value, e_value = _crossings(polygons, values)
+    inside = _side(polygons, start, cut, s_value >= 0, e_value >= 0, width)
+    outside = _side(polygons, start, cut, s_value <= 0, e_value <= 0, width)
+    return inside + outside
+
+
+def _crossings(polygons, values):
+    """Each edge's start, where the edge crosses ``values = 0``, and the values at both ends.
+
+    A crossing point is interpolated from the corner of lower value towards
+    the higher one, so two polygons sharing an edge get bit-identical cuts.
+    """
     start, end = polygons, np.roll(polygons, -1, axis=1)
     s_value, e_value = values, np.roll(values, -1, axis=1)
-    s_in, e_in = s_value >= 0, e_value >= 0
     lower = s_value <= e_value
     low = np.where(lower[..., None], start, end)
     high = np.where(lower[..., None], end, start)
     low_value = np.where(lower, s_value, e_value)
     span = np.abs(e_value - s_value)
     t = np.divide(-low_value, span, out=np.zeros_like(span), where=span > 0)
-    cut = low + t[..., None] * (high - low)
+    return start, low + t[..., None] * (high - low), s_value, e_value
+
+
+def _side(polygons, start, cut, s_in, e_in, width):
+    """The part of each polygon whose corners are ``in``: ``(kept, count)`` as :func:`clip_halfspace`."""
+    n, k, d = polygons.shape
     # Per edge (start -> end) up to two points: the start if inside, then the
     # crossing if the edge crosses (an outside start contributes just that).
     points = np.empty((n, k, 2, d))
@@ -147,45 +173,12 @@ def clip_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None =
     valid[:, :, 1] = s_in & ~e_in
     points, valid = points.reshape(n, 2 * k, d), valid.reshape(n, 2 * k)
     count = valid.sum(axis=1)
-    kept = _pack(points, valid, count, 2 * k)
+    kept = pack_front(points, valid, count, 2 * k)
     kept[count == 0] = polygons[count == 0, :1]
     return kept[:, :width or max(1, int(count.max(initial=0)))], count
 
 
-def split_halfspace(polygons: np.ndarray, values: np.ndarray, width: int | None = None):
-    """Both sides of each polygon at once: ``(inside, inside_count, outside, outside_count)``.
-
-    The part where the affine ``values`` are >= 0 and the part where they
-    are <= 0, as :func:`clip_halfspace` gives each, sharing the crossing
-    points: the two parts meet along bit-identical cuts.
-    """
-    n, k, d = polygons.shape
-    start, end = polygons, np.roll(polygons, -1, axis=1)
-    s_value, e_value = values, np.roll(values, -1, axis=1)
-    lower = s_value <= e_value
-    low = np.where(lower[..., None], start, end)
-    high = np.where(lower[..., None], end, start)
-    low_value = np.where(lower, s_value, e_value)
-    span = np.abs(e_value - s_value)
-    t = np.divide(-low_value, span, out=np.zeros_like(span), where=span > 0)
-    cut = low + t[..., None] * (high - low)
-    halves = []
-    for s_in, e_in in ((s_value >= 0, e_value >= 0), (s_value <= 0, e_value <= 0)):
-        points = np.empty((n, k, 2, d))
-        points[:, :, 0] = np.where(s_in[..., None], start, cut)
-        points[:, :, 1] = cut
-        valid = np.empty((n, k, 2), dtype=bool)
-        valid[:, :, 0] = s_in | (s_in != e_in)
-        valid[:, :, 1] = s_in & ~e_in
-        points, valid = points.reshape(n, 2 * k, d), valid.reshape(n, 2 * k)
-        count = valid.sum(axis=1)
-        kept = _pack(points, valid, count, 2 * k)
-        kept[count == 0] = polygons[count == 0, :1]
-        halves += [kept[:, :width or max(1, int(count.max(initial=0)))], count]
-    return tuple(halves)
-
-
-def _pack(points: np.ndarray, valid: np.ndarray, count: np.ndarray, width: int) -> np.ndarray:
+def pack_front(points: np.ndarray, valid: np.ndarray, count: np.ndarray, width: int) -> np.ndarray:
     """Each row's valid points moved to its front, in order, the rest repeating the
     last of them: ``(n, width, d)``. A scatter by running counts (flat indices), no sort."""
     n, slots, d = points.shape

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import _pack, clip_halfspace, inward_halfplanes, pad_corners, signed_area2, split_halfspace, trim_repeats
+from .geometry import inward_halfplanes, pack_front, pad_corners, signed_area2, split_halfspace, trim_repeats
 from .pairs import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
@@ -180,19 +180,7 @@ def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pai
     back, front, held = _corners_covered(polygons, back, front, m)
     if len(back) == 0:
         return hidden
-    # Per candidate, the occluders holding most of its corners first: they
-    # cover the most, so hidden candidates run out of pieces in few rounds.
-    order = np.lexsort((front, -held, back))
-    back, front = back[order], front[order]
-    tested, counts = np.unique(back, return_counts=True)
-    few = counts <= MAX_OCCLUDERS
-    tested, counts = tested[few], counts[few]
-    keep = np.isin(back, tested)
-    back, front = back[keep], front[keep]
-    first = np.zeros(m, np.int64)
-    number = np.zeros(m, np.int64)
-    first[tested] = np.cumsum(counts) - counts
-    number[tested] = counts
+    tested, first, number, front = _occluder_lists(back, front, held, MAX_OCCLUDERS, m)
     visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
     hidden[tested] = ~visible[tested]
     return hidden
@@ -252,20 +240,8 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     back, front = back[keep], front[keep]
     if len(back) == 0:
         return state, polygons[:0], np.zeros(0, np.int64), apart | ~unusable & (state != WHOLE)
-    # The occluders holding most of a candidate's corners first: they
-    # cover the most, so pieces stay few.
     held = _inside(polygons[back], polygons[front]).sum(axis=1)
-    order = np.lexsort((front, -held, back))
-    back, front = back[order], front[order]
-    tested, counts = np.unique(back, return_counts=True)
-    few = counts <= MAX_OCCLUDERS_CLIPPED
-    tested, counts = tested[few], counts[few]
-    keep = np.isin(back, tested)
-    front = front[keep]
-    first = np.zeros(m, np.int64)
-    number = np.zeros(m, np.int64)
-    first[tested] = np.cumsum(counts) - counts
-    number[tested] = counts
+    tested, first, number, front = _occluder_lists(back, front, held, MAX_OCCLUDERS_CLIPPED, m)
     found = []
     visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m, collect=found)
     if found:
@@ -283,6 +259,26 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     state[clipped] = CLIPPED
     apart |= (state != WHOLE) & ~unusable
     return state, pieces, owner, apart
+
+
+def _occluder_lists(back, front, held, limit, m):
+    """Each tested polygon's occluders, as runs of ``front``: ``(tested, first, number, front)``.
+
+    Per polygon, the occluders holding most of its corners first: they
+    cover the most, so hidden polygons run out of pieces in few rounds and
+    pieces stay few. Polygons with more than ``limit`` occluders are not tested.
+    """
+    order = np.lexsort((front, -held, back))
+    back, front = back[order], front[order]
+    tested, counts = np.unique(back, return_counts=True)
+    few = counts <= limit
+    tested, counts = tested[few], counts[few]
+    front = front[np.isin(back, tested)]
+    first = np.zeros(m, np.int64)
+    number = np.zeros(m, np.int64)
+    first[tested] = np.cumsum(counts) - counts
+    number[tested] = counts
+    return tested, first, number, front
 
 
 def _convex(polygons: np.ndarray) -> np.ndarray:
@@ -445,4 +441,4 @@ def _compact(polygons: np.ndarray) -> np.ndarray:
     keep[:, 1:] = np.any(polygons[:, 1:] != polygons[:, :-1], axis=-1)
     count = keep.sum(axis=1)
     width = max(3, int(count.max()))
-    return _pack(polygons, keep, count, polygons.shape[1])[:, :width]
+    return pack_front(polygons, keep, count, polygons.shape[1])[:, :width]

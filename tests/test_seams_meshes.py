@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import svgfacets
-from meshes import SCENES, triangles
+from svgfacets.measure.meshes import SCENES, triangles
 from svgfacets.measure.seams import FINE_LEVELS, SEAM_LEVELS, crisp, over_white as rasterize, seam_counts, seam_pixels
 
 SIZE = 40
