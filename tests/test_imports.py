@@ -148,3 +148,12 @@ def test_tests_and_benchmarks_use_no_private_pipeline_names(source):
             if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("svgfacets"):
                 private += [f"{path.name}: {node.module}.{a.name}" for a in node.names if a.name.startswith("_")]
     assert not private, private
+
+
+def test_every_package_is_installed():
+    """pyproject.toml lists its packages by name: a new subpackage left out of
+    the list imports from a checkout but is missing from an install."""
+    import tomllib
+    listed = set(tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(("svgfacets",) + p.parent.relative_to(PACKAGE).parts) for p in PACKAGE.rglob("__init__.py")}
+    assert found <= listed, f"packages missing from pyproject.toml: {sorted(found - listed)}"
