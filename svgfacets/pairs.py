@@ -22,7 +22,7 @@ from .validate import environment_budget
 #: gives up (the exact order then falls back to the painter's). The default
 #: of :func:`pair_budget`: the environment variable ``SVGFACETS_MAX_PAIRS``
 #: and the scene key ``pair_budget`` replace it.
-PAIR_BUDGET = 8_000_000
+PAIR_BUDGET = 32_000_000
 
 
 @dataclass
@@ -71,6 +71,8 @@ def _over(count: int) -> bool:
     if tally is not None:
         tally.needed = count if tally.needed is None else min(tally.needed, count)
     return True
+#: Candidate pairs made at a time in a grid of cells.
+CELL_CHUNK = 4_000_000
 #: Candidate pairs tested at a time (the separating-axis test needs about
 #: 300 bytes a pair).
 CHUNK = 250_000
@@ -119,7 +121,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
         kept_b.append(b[together])
     if not kept_a:
         return empty
-    a, b = np.concatenate(kept_a), np.concatenate(kept_b)
+    a, b = np.concatenate(kept_a).astype(np.int64), np.concatenate(kept_b).astype(np.int64)
     first, second = np.minimum(a, b), np.maximum(a, b)
     order = np.lexsort((second, first))
     return first[order], second[order]
@@ -181,14 +183,24 @@ def _cell_pairs(low, high, slack, cell, count=False):
         return None
     if count:
         return total + records
-    i = np.repeat(np.arange(records), later)
-    j = i + 1 + (np.arange(total) - np.repeat(np.cumsum(later) - later, later))
-    a, b = owner[i], owner[j]
-    # a pair meets in several cells: keep the first one its boxes share
-    shared_x = np.maximum(first[a, 0], first[b, 0]) - first[:, 0].min()
-    shared_y = np.maximum(first[a, 1], first[b, 1]) - first[:, 1].min()
-    once = (cx[i] == shared_x) & (cy[i] == shared_y)
-    return a[once], b[once]
+    # Made a few million at a time (each candidate costs about 100 bytes of
+    # work arrays while it is made), and kept as int32 pairs.
+    low_x, low_y = first[:, 0].min(), first[:, 1].min()
+    owner = owner.astype(np.int32)
+    reach = np.cumsum(later)
+    cuts = np.searchsorted(reach, np.arange(CELL_CHUNK, total, CELL_CHUNK), side="left")
+    kept_a, kept_b = [], []
+    for r0, r1 in zip(np.r_[0, cuts], np.r_[cuts, records]):
+        lat = later[r0:r1]
+        i = np.repeat(np.arange(r0, r1), lat)
+        j = i + 1 + (np.arange(len(i)) - np.repeat(np.cumsum(lat) - lat, lat))
+        a, b = owner[i], owner[j]
+        # a pair meets in several cells: keep the first one its boxes share
+        once = ((cx[i] == np.maximum(first[a, 0], first[b, 0]) - low_x)
+                & (cy[i] == np.maximum(first[a, 1], first[b, 1]) - low_y))
+        kept_a.append(a[once])
+        kept_b.append(b[once])
+    return np.concatenate(kept_a), np.concatenate(kept_b)
 
 
 def sweep_candidates(low, high, slack):

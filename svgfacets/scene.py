@@ -202,7 +202,7 @@ class Scene:
     ``pair_budget``: the most candidate pairs of overlapping facets the exact
     order examines before it falls back to the painter's (with a
     :class:`svgfacets.ordering.PairBudgetWarning`); ``None`` takes the
-    environment variable ``SVGFACETS_MAX_PAIRS``, else 8,000,000
+    environment variable ``SVGFACETS_MAX_PAIRS``, else 32,000,000
     (:func:`svgfacets.pairs.pair_budget`).
 
     >>> import svgfacets

@@ -184,11 +184,13 @@ def test_overlap_pairs_equal_all_pairs_checked_directly(seed):
     assert set(got) == _all_pairs(quads, 0.5)
 
 
-def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget():
+def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget(monkeypatch):
     """131,072 facets of a 512 x 256 torus: the grid keeps its candidates few, so the
-    exact order runs where an x sweep alone went over the budget."""
+    exact order runs under a budget of 8 million, where an x sweep alone goes over it."""
     import svgfacets
+    from svgfacets import pairs as pairing
     from svgfacets.pairs import overlap_pairs
+    monkeypatch.setattr(pairing, "PAIR_BUDGET", 8_000_000)
     scene = svgfacets.Scene([svgfacets.torus(steps=[512, 256])], canvas=svgfacets.Canvas(width=400, height=400))
     frame = svgfacets.prepare(scene)
     facets, view = frame.facets, frame.view

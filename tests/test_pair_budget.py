@@ -106,7 +106,7 @@ def test_the_scene_key_wins_over_the_environment(monkeypatch):
 
 
 def test_the_default_is_the_module_constant(monkeypatch):
-    assert pairs.pair_budget() == pairs.PAIR_BUDGET == 8_000_000
+    assert pairs.pair_budget() == pairs.PAIR_BUDGET == 32_000_000
     monkeypatch.setattr(pairs, "PAIR_BUDGET", 10)
     _, caught = render_quietly(small_scene())
     assert len(caught) == 1
