@@ -76,6 +76,18 @@ class Seen:
     hidden: int
     apart: bool = False
 
+    def drawn_in_order(self, ordered, parents):
+        """What is drawn of each ordered polygon, in order: itself, or its visible
+        pieces (one path per run of a colour, so a polygon's pieces show no seam).
+
+        Returns ``(polygons, slots, parents)``: a list of ``(p, K, 2)`` arrays,
+        the drawing slot of each of their polygons, and the facet of each slot.
+        """
+        shown = self.state != HIDDEN
+        whole = np.flatnonzero(self.state == WHOLE)
+        slot = np.cumsum(shown) - 1
+        return [ordered[whole], self.pieces], [slot[whole], slot[self.owner]], parents[shown]
+
 
 def seen_parts(batch, screen, ordered, wire, cover, units) -> Seen:
     """Cut the polygons of a batch to what the later ones leave visible.

@@ -15,7 +15,7 @@ from . import svg
 from .colors import css_color
 from .frame import Frame, prepare
 from .geometry import pad_corners
-from .hidden import HIDDEN, WHOLE, seen_parts
+from .hidden import seen_parts
 from .layers import bands, runs, silhouette, wire_edges
 from .ordering import Arrangement, Batch, arrange
 from .shadow import shadow_layer
@@ -65,22 +65,18 @@ def compose(frame: Frame, arrangement: Arrangement, shadow: Layer | None, stats:
     """Draw each batch (hidden polygons left out, layers and silhouette) into a picture."""
     stats.facets, stats.dropped = frame.made, frame.dropped
     stats.culled, stats.order = arrangement.culled, arrangement.method
-    ground = ground_layer(frame)
+    ground = cover = None
+    if frame.scene.ground is not None:
+        cover = frame.to_units(frame.scene.ground.polygon())[None]
+        ground = Layer(polygons_data(cover), css_color(frame.scene.ground.color))
     if ground is None or frame.view.eye[2] < 0:
         shadow = None                           # no ground, or the shadow lies on the side not seen
-    groups = [draw(frame, batch, ground if slot < arrangement.ground_slot else None, stats)
+    groups = [draw(frame, batch, cover if slot < arrangement.ground_slot else None, stats)
               for slot, batch in enumerate(arrangement.batches)]
     stats.paths = sum(len(layers) for layers, _ in groups)
     canvas = frame.scene.canvas
     return Picture(canvas.width, canvas.height, frame.units, css_color(canvas.background), canvas.title,
                    describe(frame.scene, stats), ground, shadow, groups, arrangement.ground_slot)
-
-
-def ground_layer(frame: Frame) -> Layer | None:
-    ground = frame.scene.ground
-    if ground is None:
-        return None
-    return Layer(polygons_data(frame.to_units(ground.polygon())[None]), css_color(ground.color))
 
 
 def describe(scene, stats: Stats) -> str:
@@ -90,11 +86,11 @@ def describe(scene, stats: Stats) -> str:
         f"{stats.hidden} hidden; order: {stats.order or 'none'}; {stats.paths} paths")
 
 
-def draw(frame: Frame, batch: Batch, ground: Layer | None, stats: Stats):
+def draw(frame: Frame, batch: Batch, cover, stats: Stats):
     """Layers and silhouette of one batch (one side of the ground).
 
-    ``ground``: the ground when it is drawn after the batch (for the
-    batch beyond it): it may hide some of the batch's facets.
+    ``cover (1, k, 2)`` int: the ground in SVG units when it is drawn after
+    the batch (for the batch beyond it): it may hide some of the batch's facets.
     """
     facets, tables = batch.facets, frame.tables
     if len(facets) == 0:
@@ -104,19 +100,10 @@ def draw(frame: Frame, batch: Batch, ground: Layer | None, stats: Stats):
     if frame.convex and frame.scene.order == "auto" and wire.any():
         stats.drawn += len(facets)
         return wire_edges(screen, tables[0]), ""
-    cover = None if ground is None else frame.to_units(frame.scene.ground.polygon())[None]
     ordered = frame.to_units(batch.polygons)
     seen = seen_parts(batch, screen, ordered, wire, cover, frame.units)
     stats.hidden += seen.hidden
-    # What is drawn of each ordered polygon, in order: the polygon itself, or
-    # its visible pieces (one path per run of a colour, so a polygon's pieces
-    # show no seams between them).
-    shown = seen.state != HIDDEN
-    whole = np.flatnonzero(seen.state == WHOLE)
-    slot = np.cumsum(shown) - 1
-    polygons = [ordered[whole], seen.pieces]
-    slots = [slot[whole], slot[seen.owner]]
-    parents = batch.parents[shown]
+    polygons, slots, parents = seen.drawn_in_order(ordered, batch.parents)
     # Wireframe facets that overlap nothing are drawn one by one (a band
     # would lose their inner edges), before the ordered ones.
     lone = np.flatnonzero(seen.free & wire)
