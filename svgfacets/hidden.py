@@ -1,22 +1,23 @@
-"""Fully hidden polygons: those that the polygons drawn after them cover.
+"""Each polygon cut to what the polygons drawn after it leave visible.
 
-In a painter's picture a polygon whose every point is painted over later
-changes nothing but the file's size (and, through antialiasing, the
-conflation seams of its coverers' edges: without it the picture is closer to
-the exact one). :func:`covered` finds them, in whole arrays:
+In a painter's picture a polygon that is painted over later changes nothing
+but the file's size there, and, through antialiasing, shows through the
+conflation seams of its coverers' edges. :func:`visible_parts` cuts every
+polygon to what is seen, in whole arrays:
 
 1. candidate pairs are the overlapping ones (:func:`svgfacets.pairs.overlap_pairs`);
    the later polygon of a pair is an *occluder* of the earlier one;
-2. a polygon is a candidate only if it is convex and each of its corners
-   lies in some convex occluder (a necessary condition, cheap);
-3. each candidate is then subtracted, occluder after occluder: ``F - G``
-   for convex ``G`` is the union of ``F``'s parts beyond each edge of ``G``
-   (convex pieces, clipped in one batch for all candidates per round).
-   A candidate whose pieces all vanish is hidden.
+2. each polygon has its occluders subtracted in turn, those holding most
+   of its corners first: ``F - G`` for convex ``G`` is the union of ``F``'s
+   parts beyond each edge of ``G`` (convex pieces, clipped in one batch for
+   all polygons per round);
+3. what is left is its visible pieces; a polygon whose pieces all vanish
+   is hidden (:func:`covered` asks just that).
 
-The answer errs only towards keeping: a polygon is reported hidden only
+The answer errs only towards drawing: a polygon is reported hidden only
 when what is left of it has an area below :data:`SPECK` px^2 (rounding of
-the clipped corners); candidates with too many occluders or pieces are kept.
+the clipped corners); polygons with too many occluders or pieces are drawn
+whole, in order. :func:`seen_parts` applies it to a batch of the pipeline.
 """
 
 from __future__ import annotations
@@ -30,8 +31,6 @@ from .pairs import overlap_pairs
 
 #: Area (px^2) below which what is left of a polygon counts as nothing.
 SPECK = 1e-6
-#: A candidate with more occluders than this is kept without a test.
-MAX_OCCLUDERS = 32
 #: A candidate split into more pieces than this is kept.
 MAX_PIECES = 64
 #: When clipping to what is seen (:func:`visible_parts`), a polygon with
@@ -39,9 +38,6 @@ MAX_PIECES = 64
 MAX_OCCLUDERS_CLIPPED = 64
 #: The states :func:`visible_parts` gives.
 WHOLE, CLIPPED, HIDDEN = 0, 1, 2
-#: Rounds before which each piece's centroid is tested against the
-#: occluders still to come: one seen proves its polygon visible at once.
-CHECKS = (0, 1, 2, 4, 8, 16, 32)
 
 
 @dataclass(frozen=True)
@@ -169,33 +165,10 @@ def covered(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pai
         SVG coordinate units per px, for :data:`SPECK`.
     pairs : (a, b) index arrays, a < b, optional
         Pairs that may overlap, when the caller knows them (by default
-        :func:`svgfacets.ordering.overlap_pairs`); more are harmless.
+        :func:`svgfacets.pairs.overlap_pairs`); more are harmless.
     """
-    polygons = np.asarray(polygons, dtype=np.float64)
-    m = len(polygons)
-    hidden = np.zeros(m, dtype=bool)
-    if m < 2 or not candidates.any():
-        return hidden
-    convex = _convex(polygons)
-    # A candidate that is not convex (a sliver that rounding folded, a
-    # bow-tie) is tested by its convex hull, which holds it.
-    folded = np.flatnonzero(candidates & ~convex)
-    if len(folded):
-        polygons = polygons.copy()
-        polygons[folded] = _hulls(polygons[folded])
-    pairs = overlap_pairs(polygons) if pairs is None else pairs
-    if pairs is None:
-        return hidden                           # too many pairs: keep everything
-    back, front = pairs                         # back < front: front is drawn later
-    usable = candidates[back] & (convex[back] | np.isin(back, folded)) & convex[front]
-    back, front = back[usable], front[usable]
-    back, front, held = _corners_covered(polygons, back, front, m)
-    if len(back) == 0:
-        return hidden
-    tested, first, number, front = _occluder_lists(back, front, held, MAX_OCCLUDERS, m)
-    visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
-    hidden[tested] = ~visible[tested]
-    return hidden
+    state = visible_parts(polygons, candidates, unit=unit, pairs=pairs)[0]
+    return state == HIDDEN
 
 
 def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.0, pairs=None):
@@ -254,8 +227,7 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
         return state, polygons[:0], np.zeros(0, np.int64), apart | ~unusable & (state != WHOLE)
     held = _inside(polygons[back], polygons[front]).sum(axis=1)
     tested, first, number, front = _occluder_lists(back, front, held, MAX_OCCLUDERS_CLIPPED, m)
-    found = []
-    visible = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m, collect=found)
+    visible, found = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
     if found:
         width = max(p.shape[1] for p, _ in found)
         pieces = np.concatenate([pad_corners(p, width) for p, _ in found])
@@ -349,60 +321,26 @@ def _inside(points: np.ndarray, occluders: np.ndarray) -> np.ndarray:
     return np.all((values >= -1e-9 * length) | ~proper[..., None], axis=1)
 
 
-def _corners_covered(polygons, back, front, m):
-    """The pairs whose back polygon has every corner inside some of its occluders,
-    with how many of those corners each pair's occluder holds."""
-    if len(back) == 0:
-        return back, front, back
-    inside = _inside(polygons[back], polygons[front])           # (pairs, corners)
-    k = polygons.shape[1]
-    hits = np.zeros(m * k, dtype=bool)
-    np.logical_or.at(hits, (back[:, None] * k + np.arange(k)).ravel(), inside.ravel())
-    keep = hits.reshape(m, k).all(axis=1)[back]
-    return back[keep], front[keep], inside[keep].sum(axis=1)
+def _subtract_all(polygons, tested, first, number, front, speck, m):
+    """Subtract each tested polygon's occluders in turn.
 
-
-def _seen(pieces, owner, polygons, first, number, front, step):
-    """``(q,) bool``: the piece's centroid lies in none of its owner's occluders from ``step`` on.
-
-    The centroid is inside the (convex) piece, so the owner then shows there.
-    """
-    left = number[owner] - step
-    row = np.repeat(np.arange(len(owner)), left)
-    at = first[owner][row] + step + (np.arange(len(row)) - np.repeat(np.cumsum(left) - left, left))
-    centroids = pieces.mean(axis=1)
-    held = _inside(centroids[row][:, None], polygons[front[at]])[:, 0]
-    return np.bincount(row[held], minlength=len(owner)) == 0
-
-
-def _subtract_all(polygons, tested, first, number, front, speck, m, collect=None):
-    """Subtract each tested polygon's occluders in turn; ``(m,) bool`` still visible.
-
-    ``collect``, a list, receives ``(pieces, owner)`` of what is left of
-    every polygon that keeps something (all its occluders subtracted, no
-    early proof of visibility). Polygons cut into more than
-    :data:`MAX_PIECES` count as visible and give no pieces.
+    Returns ``(visible (m,) bool, found)``: ``found`` lists ``(pieces,
+    owner)`` of what is left of every polygon that keeps something.
+    Polygons cut into more than :data:`MAX_PIECES` count as visible and give
+    no pieces.
     """
     visible = np.zeros(m, dtype=bool)
+    found = []
     pieces, owner = polygons[tested], tested.copy()
     step = 0
     while len(owner):
         done = number[owner] <= step
         visible[owner[done]] = True             # pieces survive every occluder
-        if collect is not None and done.any():
-            collect.append((pieces[done], owner[done]))
+        if done.any():
+            found.append((pieces[done], owner[done]))
         pieces, owner = pieces[~done], owner[~done]
         if len(owner) == 0:
             break
-        if collect is None and step in CHECKS:
-            seen = _seen(pieces, owner, polygons, first, number, front, step)
-            if seen.any():
-                shows = np.zeros(m, dtype=bool)
-                shows[owner[seen]] = True
-                visible |= shows
-                pieces, owner = pieces[~shows[owner]], owner[~shows[owner]]
-                if len(owner) == 0:
-                    break
         occluders = _compact(polygons[front[first[owner] + step]])
         pieces, owner = _subtract(pieces, owner, occluders, speck)
         many = np.bincount(owner, minlength=m) > MAX_PIECES
@@ -411,7 +349,7 @@ def _subtract_all(polygons, tested, first, number, front, speck, m, collect=None
             keep = ~many[owner]
             pieces, owner = pieces[keep], owner[keep]
         step += 1
-    return visible
+    return visible, found
 
 
 def _subtract(pieces, owner, occluders, speck):
