@@ -177,17 +177,16 @@ def order(frame, facets: Facets) -> Batch:
                      "cull (one closed convex shape)")
     if scene.order in ("painter", "given"):
         sequence = painter(view.depth(facets.corners).mean(axis=1)) if scene.order == "painter" else np.arange(n)
-        with pairing.budget(scene.pair_budget):
-            pairs = overlap_pairs(frame.to_units(facets.corners))
+        pairs = overlap_pairs(frame.to_units(facets.corners), tally=pairing.Tally(pairing.pair_budget(scene.pair_budget)))
         free = np.zeros(n, dtype=bool) if pairs is None else ~np.isin(np.arange(n), np.concatenate(pairs))
         kept = sequence[~free[sequence]]
         name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
         return Batch(facets, free, facets.corners[kept], kept, pairs,
                      f"{name}; {int((~free).sum())} of {n} facets overlap others")
+    tally = pairing.Tally(pairing.pair_budget(scene.pair_budget))
     try:
-        with pairing.budget(scene.pair_budget) as tally:
-            ordered = exact_order(facets.corners, view.project(facets.corners), facets.normal, view.eye,
-                                  view.depth, frame.size)
+        ordered = exact_order(facets.corners, view.project(facets.corners), facets.normal, view.eye,
+                              view.depth, frame.size, tally)
     except TooManyPairs:
         need = (f"{tally.needed:,} candidate pairs" if tally.needed is not None
                 else f"more than {tally.limit:,} candidate pairs")

@@ -9,8 +9,6 @@ each candidate is settled by the separating-axis test.
 
 from __future__ import annotations
 
-import contextlib
-import contextvars
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,14 +25,18 @@ PAIR_BUDGET = 32_000_000
 
 @dataclass
 class Tally:
-    """The budget of the pairs counted inside :func:`budget`, and, when a
-    count went over it, the fewest candidates that would have done (``needed``)."""
+    """A pair budget (``limit``), and, when a count went over it, the fewest
+    candidates that would have done (``needed``)."""
 
     limit: int
     needed: int | None = None
 
-
-_TALLY: contextvars.ContextVar = contextvars.ContextVar("svgfacets_pair_tally", default=None)
+    def over(self, count: int) -> bool:
+        """Whether ``count`` candidates exceed the budget; if so, noted as needed."""
+        if count <= self.limit:
+            return False
+        self.needed = count if self.needed is None else min(self.needed, count)
+        return True
 
 
 def pair_budget(scene_value: int | None = None) -> int:
@@ -46,31 +48,6 @@ def pair_budget(scene_value: int | None = None) -> int:
     return PAIR_BUDGET if value is None else value
 
 
-@contextlib.contextmanager
-def budget(scene_value: int | None = None):
-    """Count the pairs of the block against :func:`pair_budget`; yields its :class:`Tally`."""
-    tally = Tally(pair_budget(scene_value))
-    token = _TALLY.set(tally)
-    try:
-        yield tally
-    finally:
-        _TALLY.reset(token)
-
-
-def _limit() -> int:
-    tally = _TALLY.get()
-    return pair_budget() if tally is None else tally.limit
-
-
-def _over(count: int) -> bool:
-    """Whether ``count`` candidates exceed the budget; if so, noted in the tally."""
-    limit = _limit()
-    if count <= limit:
-        return False
-    tally = _TALLY.get()
-    if tally is not None:
-        tally.needed = count if tally.needed is None else min(tally.needed, count)
-    return True
 #: Candidate pairs made at a time in a grid of cells.
 CELL_CHUNK = 4_000_000
 #: Candidate pairs tested at a time (the separating-axis test needs about
@@ -78,7 +55,7 @@ CELL_CHUNK = 4_000_000
 CHUNK = 250_000
 
 
-def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
+def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = None):
     """Pairs of facets whose projections overlap, ``(a, b)`` index arrays.
 
     Parameters
@@ -88,6 +65,9 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
     slack : float
         Overlaps thinner than this (screen units) are contacts, not overlaps:
         neighbours sharing an edge never count.
+    tally : Tally, optional
+        The budget to count candidates against (default: :func:`pair_budget`);
+        when it is exceeded, it notes how many would do.
 
     Candidates are the pairs whose bounding boxes overlap, found through a
     uniform grid of cells about twice a typical facet's size (each facet
@@ -96,8 +76,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
     grid, a sweep over x intervals. Each is settled by the separating-axis
     test on both facets' edge normals: exact for convex facets, conservative
     otherwise. Returns ``(a, b)`` with ``a < b``, sorted, or ``None`` when
-    more than :func:`pair_budget` candidates would be examined (inside
-    :func:`budget`, its tally then holds how many would do).
+    more than the budget's candidates would be examined.
     """
     n = len(screen)
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
@@ -105,9 +84,10 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
         return empty
     points = trim_repeats(screen.astype(np.float64))
     low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
-    candidates = cell_candidates(low, high, slack)
+    tally = Tally(pair_budget()) if tally is None else tally
+    candidates = cell_candidates(low, high, slack, tally)
     if candidates is None:
-        candidates = sweep_candidates(low, high, slack)
+        candidates = sweep_candidates(low, high, slack, tally)
     if candidates is None:
         return None
     axes = _axes(points)
@@ -127,7 +107,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5):
     return first[order], second[order]
 
 
-def cell_candidates(low, high, slack):
+def cell_candidates(low, high, slack, tally: Tally):
     """Pairs of boxes sharing a grid cell, each pair once; ``None`` if no grid stays in the budget.
 
     Cells of twice, once or half the median box size: the one whose
@@ -136,14 +116,14 @@ def cell_candidates(low, high, slack):
     box then lists itself in more cells.
     """
     extent = max(float(np.median(np.maximum(high - low, 0).max(axis=1))), slack, 1e-300)
-    costs = {size: _cell_pairs(low, high, slack, size * extent, count=True) for size in (2.0, 1.0, 0.5)}
+    costs = {size: _cell_pairs(low, high, slack, size * extent, tally, count=True) for size in (2.0, 1.0, 0.5)}
     within = [size for size, cost in costs.items() if cost is not None]
     if not within:
         return None
-    return _cell_pairs(low, high, slack, min(within, key=costs.get) * extent)
+    return _cell_pairs(low, high, slack, min(within, key=costs.get) * extent, tally)
 
 
-def _cell_pairs(low, high, slack, cell, count=False):
+def _cell_pairs(low, high, slack, cell, tally: Tally, count=False):
     """Pairs of boxes sharing a cell of side ``cell``, each once; ``None`` over the budget.
 
     With ``count``, only how many candidates and cell records that makes.
@@ -157,7 +137,7 @@ def _cell_pairs(low, high, slack, cell, count=False):
     across = last - first + 1                                    # (n, 2) cells per axis
     per_facet = across[:, 0] * across[:, 1]
     records = int(per_facet.sum())
-    if records > _limit():
+    if records > tally.limit:
         return None                             # (the sweep then counts its own candidates)
     owner = np.repeat(np.arange(n), per_facet)
     local = np.arange(records) - np.repeat(np.cumsum(per_facet) - per_facet, per_facet)
@@ -171,7 +151,7 @@ def _cell_pairs(low, high, slack, cell, count=False):
         # Only the count: pairs per cell from the cells' sizes, no sort.
         sizes = np.bincount(key)
         total = int((sizes * (sizes - 1) // 2).sum())
-        return None if _over(max(total, records)) else total + records
+        return None if tally.over(max(total, records)) else total + records
     order = np.argsort(key, kind="stable")
     key, owner, cx, cy = key[order], owner[order], cx[order], cy[order]
     starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
@@ -179,7 +159,7 @@ def _cell_pairs(low, high, slack, cell, count=False):
     end = np.repeat(starts + size, size)                        # each record's group end
     later = end - np.arange(records) - 1                        # records after it in its cell
     total = int(later.sum())
-    if _over(max(total, records)):
+    if tally.over(max(total, records)):
         return None
     if count:
         return total + records
@@ -203,7 +183,7 @@ def _cell_pairs(low, high, slack, cell, count=False):
     return np.concatenate(kept_a), np.concatenate(kept_b)
 
 
-def sweep_candidates(low, high, slack):
+def sweep_candidates(low, high, slack, tally: Tally):
     """Pairs of boxes overlapping in x (a sweep), ``None`` over the budget."""
     n = len(low)
     order = np.argsort(low[:, 0], kind="stable")
@@ -213,7 +193,7 @@ def sweep_candidates(low, high, slack):
     reach = np.searchsorted(sorted_low, high[order, 0] - slack, side="left")
     counts = np.maximum(reach - np.arange(n) - 1, 0)
     total = int(counts.sum())
-    if _over(total):
+    if tally.over(total):
         return None
     first = np.repeat(np.arange(n), counts)
     second = first + 1 + (np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts))

@@ -68,7 +68,7 @@ class Ordered:
 
 
 def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, eye: np.ndarray,
-                depth_of, size: float) -> Ordered:
+                depth_of, size: float, tally: pairing.Tally | None = None) -> Ordered:
     """Order facets exactly.
 
     Parameters
@@ -85,12 +85,16 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
         World points ``(..., 3)`` -> depth ``(...)`` (larger = farther).
     size : float
         The scene's size, for tolerances.
+    tally : svgfacets.pairs.Tally, optional
+        The pair budget (default: :func:`svgfacets.pairs.pair_budget`); over
+        it, :class:`TooManyPairs` is raised and the tally says how many would do.
     """
     n = len(corners)
     tolerance = RELATIVE_TOLERANCE * size
-    pairs = pairing.overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))))
+    tally = pairing.Tally(pairing.pair_budget()) if tally is None else tally
+    pairs = pairing.overlap_pairs(screen, slack=1e-6 * max(1.0, float(np.abs(screen).max(initial=1.0))), tally=tally)
     if pairs is None:
-        raise TooManyPairs(f"more than {pairing.PAIR_BUDGET:,} candidate pairs of overlapping facets")
+        raise TooManyPairs(f"more than {tally.limit:,} candidate pairs of overlapping facets")
     a, b = pairs
     # A facet seen edge-on projects to a segment: it hides nothing and has no
     # depth plane on screen, so it takes no part in the order.

@@ -200,4 +200,4 @@ def test_overlap_pairs_of_a_fine_torus_stay_under_the_budget(monkeypatch):
     pairs = overlap_pairs(screen)
     assert pairs is not None            # (an x sweep alone would examine 18.8 million)
     from svgfacets.pairs import sweep_candidates
-    assert sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5) is None
+    assert sweep_candidates(screen.min(axis=1), screen.max(axis=1), 0.5, pairing.Tally(8_000_000)) is None
