@@ -232,3 +232,65 @@ def separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray
     other = np.einsum("mkd,mjd->mkj", normals, second)
     apart = (own.max(axis=2) <= other.min(axis=2) + slack) | (other.max(axis=2) <= own.min(axis=2) + slack)
     return np.any(apart & usable, axis=1)
+
+
+#: Box records (box, cell) made at a time by :func:`box_pairs`.
+RECORD_CHUNK = 2_000_000
+
+
+def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray):
+    """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
+
+    Boxes are ``(n, 2)`` lows and highs; a point is a box of no size. Both
+    sets list themselves in a grid of cells the size of the second set's
+    median box; a pair is kept in the first cell the two boxes share, so
+    each comes once. Returns index arrays sorted by ``i``, then ``j``.
+    """
+    empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    if len(low_a) == 0 or len(low_b) == 0:
+        return empty
+    sides = np.maximum(high_b - low_b, 0).max(axis=1)
+    span = float(max(np.ptp(np.r_[low_a, high_a, low_b, high_b], axis=0).max(), 1e-300))
+    cell = max(float(np.median(sides)), span / 4096, 1e-300)
+    origin = np.minimum(low_a.min(axis=0), low_b.min(axis=0))
+    first_a, last_a = (np.floor((v - origin) / cell).astype(np.int64) for v in (low_a, high_a))
+    first_b, last_b = (np.floor((v - origin) / cell).astype(np.int64) for v in (low_b, high_b))
+    rows = int(max(last_a[:, 1].max(), last_b[:, 1].max())) + 1
+    owner_b, cx_b, cy_b = _records(first_b, last_b)
+    key_b = cx_b * rows + cy_b
+    order = np.argsort(key_b, kind="stable")
+    key_b, owner_b = key_b[order], owner_b[order]
+    found_a, found_b = [], []
+    across = last_a - first_a + 1
+    per_box = across[:, 0] * across[:, 1]
+    reach = np.cumsum(per_box)
+    cuts = np.searchsorted(reach, np.arange(RECORD_CHUNK, int(reach[-1]), RECORD_CHUNK))
+    for start, stop in zip(np.r_[0, cuts], np.r_[cuts, len(low_a)]):
+        if stop <= start:
+            continue
+        owner, cx, cy = _records(first_a[start:stop], last_a[start:stop])
+        owner += start
+        key = cx * rows + cy
+        begin, end = np.searchsorted(key_b, key, "left"), np.searchsorted(key_b, key, "right")
+        count = end - begin
+        record = np.repeat(np.arange(len(key)), count)
+        offset = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+        i, j = owner[record], owner_b[begin[record] + offset]
+        once = ((cx[record] == np.maximum(first_a[i, 0], first_b[j, 0]))
+                & (cy[record] == np.maximum(first_a[i, 1], first_b[j, 1])))
+        i, j = i[once], j[once]
+        meet = np.all((low_a[i] <= high_b[j]) & (low_b[j] <= high_a[i]), axis=1)
+        found_a.append(i[meet])
+        found_b.append(j[meet])
+    i, j = np.concatenate(found_a), np.concatenate(found_b)
+    order = np.lexsort((j, i))
+    return i[order], j[order]
+
+
+def _records(first: np.ndarray, last: np.ndarray):
+    """Every (box, cell x, cell y) that boxes from cell ``first`` to ``last`` (inclusive) meet."""
+    across = last - first + 1
+    per_box = across[:, 0] * across[:, 1]
+    owner = np.repeat(np.arange(len(first)), per_box)
+    local = np.arange(int(per_box.sum())) - np.repeat(np.cumsum(per_box) - per_box, per_box)
+    return owner, first[owner, 0] + local % across[owner, 0], first[owner, 1] + local // across[owner, 0]

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .elements import mark_points
+
 
 @dataclass(frozen=True)
 class View:
@@ -87,7 +89,7 @@ def view(alpha: float, azimuth: float, zoom, origin, points: np.ndarray,
 def fit_view(scene, corners: np.ndarray) -> View:
     """The scene's camera, fitted to ``corners (n, k, 3)`` and the ground
     unless ``zoom``/``origin`` are given."""
-    points = [corners.reshape(-1, 3)]
+    points = [corners.reshape(-1, 3), mark_points(scene.marks, corners.reshape(-1, 3))]
     if scene.ground is not None:
         points.append(scene.ground.polygon())
     c, canvas = scene.camera, scene.canvas

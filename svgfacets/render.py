@@ -19,6 +19,7 @@ from .hidden import seen_parts
 from .layers import bands, runs, silhouette, wire_edges
 from .ordering import Arrangement, Batch, arrange
 from .shadow import shadow_layer
+from .strokes import overlay
 from .svg import Layer, Picture, polygons_data
 from .writer import write_output
 
@@ -52,6 +53,8 @@ def render(scene, path=None, *, stats: Stats | None = None, scale: float = 1.0) 
     shadow = shadow_layer(frame)
     arrangement = arrange(frame)
     picture = compose(frame, arrangement, shadow, stats)
+    drawn_over = overlay(frame)
+    picture.marks, picture.captions = drawn_over.marks, drawn_over.captions
     text = XML_HEADER + svg.to_svg(picture)
     if path is not None:
         write_output(text, path, scale=scale)

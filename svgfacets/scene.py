@@ -16,6 +16,7 @@ from typing import Annotated, Literal
 import numpy as np
 
 from . import colors, meshfile
+from .elements import ELEMENTS, Axes, Label, Line, Point
 from .geometry import rotation
 from .shapes import KINDS, Mesh, Shape, Sphere, make
 from .colors import Color
@@ -218,12 +219,21 @@ class Scene:
     order: Literal[ORDERS] = "auto"
     animation: Animation | None = None
     pair_budget: Annotated[int, Bounds(1)] | None = None
+    marks: tuple[Line | Point | Label | Axes, ...] = ()
 
     def __post_init__(self):
-        shapes = tuple(self.shapes) if not isinstance(self.shapes, Shape) else (self.shapes,)
-        for i, shape in enumerate(shapes):
-            if not isinstance(shape, Shape):
-                raise SceneError(f"shape[{i}]", f"must be a shape (sphere, torus), got {type(shape).__name__}")
+        given = tuple(self.shapes) if not isinstance(self.shapes, (Shape, *MARKS)) else (self.shapes,)
+        marks = tuple(self.marks) if not isinstance(self.marks, MARKS) else (self.marks,)
+        for i, mark in enumerate(marks):
+            if not isinstance(mark, MARKS):
+                raise SceneError(f"marks[{i}]", f"must be a line, point, label or Axes, got {type(mark).__name__}")
+        for i, shape in enumerate(given):
+            if not isinstance(shape, (Shape, *MARKS)):
+                raise SceneError(f"shape[{i}]", f"must be a shape (sphere, torus) or a line, point, label or Axes, "
+                                                f"got {type(shape).__name__}")
+        # Lines, points, labels and axes may come with the shapes: they are kept apart, in order.
+        shapes = tuple(s for s in given if isinstance(s, Shape))
+        _set(self, "marks", marks + tuple(s for s in given if isinstance(s, MARKS)))
         _set(self, "shapes", shapes)
         check_budget("shapes", sum(shape.facet_count() for shape in shapes))
         for name, cls in (("canvas", Canvas), ("camera", Camera), ("light", Light)):
@@ -256,6 +266,10 @@ class Scene:
     def _repr_mimebundle_(self, include=None, exclude=None):
         from .figures import Figure
         return Figure(self)._repr_mimebundle_(include=include, exclude=exclude)
+
+
+#: What a scene draws over its shapes (:mod:`svgfacets.elements`).
+MARKS = (Line, Point, Label, Axes)
 
 
 def seed_scene() -> Scene:
@@ -309,8 +323,9 @@ def mesh_scene(path):
 TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground}
 
 #: The top-level keys of a scene file: the tables, the ``[[shape]]`` entries,
-#: and the :class:`Scene` fields ``order``, ``animation`` and ``pair_budget``.
-FILE_KEYS = (*TABLES, "shape", "order", "animation", "pair_budget")
+#: the ``[[line]]``, ``[[point]]`` and ``[[label]]`` entries and the ``[axes]``
+#: table, and the :class:`Scene` fields ``order``, ``animation`` and ``pair_budget``.
+FILE_KEYS = (*TABLES, "shape", *ELEMENTS, "axes", "order", "animation", "pair_budget")
 
 #: Keys a ``[[shape]]`` entry of a kind may hold beyond its shape's fields,
 #: read by the loader itself (:func:`scene_from_dict`).
@@ -355,6 +370,17 @@ def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
     return params
 
 
+def _entry(table, cls, where: str):
+    """One ``[[line]]``, ``[[point]]`` or ``[[label]]`` entry, or the ``[axes]`` table."""
+    if not isinstance(table, dict):
+        raise SceneError(where, "must be a table")
+    unknown_keys(table, [f.name for f in fields(cls)], where)
+    try:
+        return cls(**table)
+    except SceneError as error:
+        raise error.within(where) from None
+
+
 def scene_from_dict(data: dict, file: str | None = None) -> Scene:
     """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries).
 
@@ -396,6 +422,15 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
                 shapes.append(make(kind, params))
             except SceneError as error:
                 raise error.within(where) from None
+        marks = []
+        if "axes" in data:
+            marks.append(_entry(data["axes"], Axes, "axes"))
+        for name, cls in ELEMENTS.items():
+            entries = data.get(name, [])
+            if not isinstance(entries, list):
+                raise SceneError(name, f"must be an array of tables, written [[{name}]]")
+            marks += [_entry(entry, cls, f"{name}[{i}]") for i, entry in enumerate(entries)]
+        parts["marks"] = tuple(marks)
         for key in ("order", "pair_budget"):
             if key in data:
                 parts[key] = data[key]

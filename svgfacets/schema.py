@@ -37,6 +37,7 @@ import json
 import types
 import typing
 
+from .elements import ELEMENTS, Axes
 from .scene import FILE_KEYS, LOADER_KEYS, Scene
 from .shapes import KINDS
 from .validate import Bounds, Meaning
@@ -53,6 +54,11 @@ def scene_schema() -> dict:
         if key == "shape":
             properties[key] = {"type": "array", "description": "the shapes, one [[shape]] entry each",
                                "items": {"oneOf": [shape_schema(kind, cls) for kind, cls in KINDS.items()]}}
+        elif key in ELEMENTS:
+            properties[key] = {"type": "array", "description": f"[[{key}]] entries: {first_paragraph(ELEMENTS[key])}",
+                               "items": table_schema(ELEMENTS[key])}
+        elif key == "axes":
+            properties[key] = table_schema(Axes)
         else:
             properties[key] = with_default(type_schema(hints[key]), fields[key])
     return {"$schema": DRAFT, "title": "svgfacets scene file", "description": first_paragraph(Scene),

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import colors, meshfile, meshtools
 from .colors import Color, Ramp
+from .elements import AUTO, HIDDEN, LineColor, Px
 from .expression import as_function, evaluate_finite
 from .geometry import place, rotation
 from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, check_budget, checked,
@@ -28,6 +29,9 @@ from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, b
 Positive = Annotated[float, Bounds(0, low_open=True)]
 
 STYLES = ("shaded", "wireframe")
+
+#: Which edges of a shape are drawn as lines (:mod:`svgfacets.strokes`).
+EDGES = ("none", "outline", "creases", "all")
 
 #: A formula of a scene file (svgfacets.expression), or any vectorised function in the API.
 Formula = Annotated[str, Meaning("a formula: numbers, the variables, the params, pi, e, + - * / **, "
@@ -44,6 +48,11 @@ class Shape:
     rotate: Vec3 = (0.0, 0.0, 0.0)
     tolerance: Positive | None = None
     shading_tolerance: Positive | None = None
+    edges: Literal[EDGES] = "none"
+    edges_hidden: Literal[HIDDEN] = "omit"
+    edges_color: LineColor = AUTO
+    edges_width: Px = 1.0
+    crease: Annotated[float, Bounds(0, 180)] = 30.0
 
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
@@ -61,6 +70,12 @@ class Shape:
         self._set("center", checked(self, "center"))
         self._set("rotate", checked(self, "rotate"))
         self._set("style", choice(self.style, "style", STYLES))
+        self._set("edges", choice(self.edges, "edges", EDGES))
+        self._set("edges_hidden", choice(self.edges_hidden, "edges_hidden", HIDDEN))
+        if self.edges_color != AUTO:
+            colors.parse_color(self.edges_color, "edges_color")
+        self._set("edges_width", number(self.edges_width, "edges_width", low=0, low_open=True, high=1000))
+        self._set("crease", checked(self, "crease"))
         for name in ("tolerance", "shading_tolerance"):
             if getattr(self, name) is not None:
                 self._set(name, checked(self, name))

@@ -134,6 +134,8 @@ class Picture:
     shadow: Layer | None = None     # clipped to the ground
     groups: list = field(default_factory=list)   # (layers, silhouette) batches, back to front
     ground_slot: int = 0            # how many groups come before the ground
+    marks: list = field(default_factory=list, repr=False)     # svgfacets.strokes.Mark: lines, heads, markers
+    captions: list = field(default_factory=list, repr=False)  # svgfacets.strokes.Caption: text
 
 
 def to_svg(picture: Picture) -> str:
@@ -157,7 +159,31 @@ def to_svg(picture: Picture) -> str:
         _facets(drawing, layers, silhouette, s, prefix, "" if slot == len(picture.groups) - 1 else f"-{slot}")
     if picture.ground_slot >= len(picture.groups):
         _ground(drawing, picture, prefix)
+    _overlay(drawing, picture, s)
     return drawing.tostring()
+
+
+def _overlay(drawing, picture: Picture, s: int) -> None:
+    """Lines, markers and text over everything, each with its paint as attributes."""
+    if picture.marks:
+        group = drawing.add(drawing.g(stroke_linecap="round", stroke_linejoin="round"))
+        for mark in picture.marks:
+            attributes = {"fill": "none", "stroke": mark.color, "stroke_width": number_text(mark.width * s)} \
+                if mark.width is not None else {"fill": mark.color}
+            if mark.dash:
+                attributes["stroke_dasharray"] = " ".join(number_text(v * s) for v in mark.dash)
+                attributes["stroke_linecap"] = "butt"
+            if mark.opacity != 1.0:
+                attributes["opacity"] = number_text(mark.opacity)
+            group.add(drawing.path(d=mark.d, **attributes))
+    for caption in picture.captions:
+        attributes = {"font_size": number_text(caption.size * s), "font_family": caption.font,
+                      "fill": caption.color}
+        if caption.anchor != "start":
+            attributes["text_anchor"] = caption.anchor
+        if caption.opacity != 1.0:
+            attributes["opacity"] = number_text(caption.opacity)
+        drawing.add(drawing.text(caption.text, insert=(caption.x, caption.y), **attributes))
 
 
 def figure_prefix(picture: Picture) -> str:
@@ -166,7 +192,10 @@ def figure_prefix(picture: Picture) -> str:
     The same picture always gets the same prefix (same bytes); two
     different ones get different prefixes but for a 1 in 4 billion chance.
     """
-    digest = hashlib.sha256(repr((picture, UNDERLAY_WIDTH)).encode("utf-8")).hexdigest()
+    drawn = repr((picture, UNDERLAY_WIDTH))
+    if picture.marks or picture.captions:
+        drawn += repr((picture.marks, picture.captions))
+    digest = hashlib.sha256(drawn.encode("utf-8")).hexdigest()
     return f"sf{digest[:8]}-"
 
 

@@ -29,9 +29,10 @@ PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile"},
-    "description": {"shapes", "scene", "schema"},
+    "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
-                 "visibility", "hidden", "shadow", "layers", "svg", "writer", "render", "figures"},
+                 "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
+                 "figures"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
 }

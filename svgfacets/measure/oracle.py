@@ -143,3 +143,43 @@ def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
     expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
     wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
     return int(wrong.sum()), int(checked.sum())
+
+
+def seen_by_brute_force(frame, points: np.ndarray, margin: float):
+    """Whether each world point is seen among the frame's facets, by testing every facet.
+
+    Independent of :mod:`svgfacets.sightlines`: a point is hidden when some
+    facet (front- or back-facing, each cut into a fan of triangles) contains
+    its screen position and lies nearer along the view than the point by
+    more than ``margin`` (scene units). Returns ``(seen, unsure)``: unsure
+    where a facet's depth is within ``margin`` of the point's or the point
+    lies within ``margin * zoom`` px of a facet's edge in screen (the
+    ambiguous places, left out of comparisons).
+    """
+    corners = frame.facets.corners
+    k = corners.shape[1]
+    triangles = np.concatenate([corners[:, [0, j, j + 1]] for j in range(1, k - 1)])
+    screen, depth = frame.view.project(triangles), frame.view.depth(triangles)
+    area = signed_area2(screen)
+    keep = np.abs(area) > 1e-12
+    screen, depth, area = screen[keep], depth[keep], area[keep]
+    plane = depth_planes(screen, depth)
+    where, own = frame.view.project(points), frame.view.depth(points)
+    edge_px = margin * frame.view.zoom
+    seen = np.ones(len(points), dtype=bool)
+    unsure = np.zeros(len(points), dtype=bool)
+    lengths = np.linalg.norm(np.roll(screen, -1, axis=1) - screen, axis=2)
+    for chunk in np.array_split(np.arange(len(points)), max(1, len(points) * len(screen) // 2_000_000)):
+        s = where[chunk]
+        start = screen[None]
+        edge = np.roll(screen, -1, axis=1)[None] - start
+        rel = s[:, None, None, :] - start
+        cross = np.sign(area)[None, :, None] * (edge[..., 0] * rel[..., 1] - edge[..., 1] * rel[..., 0])
+        distance = cross / np.maximum(lengths[None], 1e-300)            # px from each edge, >= 0 inside
+        inside = np.all(distance >= 0, axis=2)
+        near_edge = inside & (distance.min(axis=2) < edge_px)
+        facet_depth = plane[None, :, 0] * s[:, None, 0] + plane[None, :, 1] * s[:, None, 1] + plane[None, :, 2]
+        gap = own[chunk, None] - facet_depth                             # > 0: the facet is nearer
+        seen[chunk] = ~np.any(inside & (gap > margin), axis=1)
+        unsure[chunk] = np.any(inside & (np.abs(gap) <= margin), axis=1) | np.any(near_edge, axis=1)
+    return seen, unsure

@@ -1,0 +1,394 @@
+"""Lines, edges, points, labels and axes of a frame, cut at the facets in front and made SVG-ready.
+
+``overlay(frame)`` gathers every stroke of the scene as world segments in
+one array (the scene's lines and curves, the axes, the edges of shapes
+that ask for them, and one segment of no length per point and label),
+cuts them all at once (:func:`svgfacets.sightlines.cut`) and turns the
+seen and hidden runs into path data, markers and text, drawn above the
+facets. Hidden runs take their element's ``hidden`` style: left out
+(``"omit"``), dashed, faint, or drawn like the rest (``"show"``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import colors
+from .elements import AUTO, FAINT, Axes, Label, Line, Point, nice_ticks, tick_text
+from .geometry import unit_normals
+from .sightlines import cut, occluders
+from .svg import grouped_path_data, number_text
+
+
+@dataclass
+class Mark:
+    """One ``<path>`` over the facets: stroked (lines) or filled (arrow heads, markers)."""
+
+    d: str
+    color: str
+    width: float | None = None        # px; None: filled, not stroked
+    dash: tuple | None = None         # px
+    opacity: float = 1.0
+
+
+@dataclass
+class Caption:
+    """One ``<text>``: position in SVG units, size in px."""
+
+    x: int
+    y: int
+    text: str
+    size: float
+    color: str
+    font: str
+    anchor: str
+    opacity: float = 1.0
+
+
+@dataclass
+class Overlay:
+    marks: list = field(default_factory=list)
+    captions: list = field(default_factory=list)
+
+
+@dataclass
+class _Strokes:
+    """Polylines of one style: ``points (P, 3)``, ``starts (L + 1,)``."""
+
+    points: np.ndarray
+    starts: np.ndarray
+    style: object               # a Line (or Axes, or Shape edges) holding the stroke style
+    color: str
+    width: float
+    dash: tuple | None
+    hidden: str
+    snap: float
+    smooth: bool                # judged against the smooth surface (curves), or the facets (edges)
+    arrow: str = "none"
+
+
+def overlay(frame) -> Overlay:
+    """Everything drawn over the facets, or an empty overlay."""
+    scene = frame.scene
+    shapes_edges = [i for i, s in enumerate(scene.shapes) if getattr(s, "edges", "none") != "none"]
+    if not scene.marks and not shapes_edges:
+        return Overlay()
+    ink = auto_color(scene.canvas.background)
+    strokes, points, labels = [], [], []
+    for mark in scene.marks:
+        if isinstance(mark, Line):
+            points_ = mark.polyline()
+            strokes.append(_Strokes(points_, np.array([0, len(points_)]), mark, _ink(mark.color, ink), mark.width,
+                                    mark.dash, mark.hidden, mark.snap, True, mark.arrow))
+        elif isinstance(mark, Point):
+            points.append(mark)
+        elif isinstance(mark, Label):
+            labels.append(mark)
+        elif isinstance(mark, Axes):
+            more_strokes, more_labels = axes_marks(mark, frame, ink)
+            strokes += more_strokes
+            labels += more_labels
+    for index in shapes_edges:
+        strokes.append(edge_strokes(frame, index, ink))
+    strokes = [s for s in strokes if len(s.points)]
+    found = occluders(frame)
+    # One segment array for everything: the polylines' segments, then a
+    # point-like segment per marker and label.
+    segments, owner, snaps, smooth = [], [], [], []
+    for number, s in enumerate(strokes):
+        inner = np.ones(len(s.points) - 1, dtype=bool)
+        inner[s.starts[1:-1] - 1] = False                      # no segment between two polylines
+        first = np.flatnonzero(inner)
+        segments.append(np.stack([s.points[first], s.points[first + 1]], axis=1))
+        owner.append(np.full(len(first), number))
+        snaps.append(np.full(len(first), s.snap))
+        smooth.append(np.full(len(first), s.smooth))
+    anchors = np.array([p.at for p in points] + [lab.at for lab in labels], dtype=float).reshape(-1, 3)
+    segments.append(np.stack([anchors, anchors], axis=1))
+    owner.append(np.full(len(anchors), -1))
+    snaps.append(np.full(len(anchors), 0.25))
+    smooth.append(np.ones(len(anchors), dtype=bool))
+    segments = np.concatenate(segments)
+    owner = np.concatenate(owner)
+    pieces = cut(segments, np.concatenate(snaps), frame, found, smooth=np.concatenate(smooth))
+    result = Overlay()
+    screen = frame.view.project(segments)
+    units = frame.units
+    # Whether each anchor is seen: its segment has a single run.
+    anchor_seen = np.zeros(len(anchors), dtype=bool)
+    first_anchor = len(segments) - len(anchors)
+    is_anchor = pieces.segment >= first_anchor
+    anchor_seen[pieces.segment[is_anchor] - first_anchor] = pieces.seen[is_anchor]
+    lines = ~is_anchor
+    for number, s in enumerate(strokes):
+        mine = lines & (owner[pieces.segment] == number)
+        result.marks += _stroke_marks(s, pieces, mine, screen, units)
+    result.marks += _point_marks(points, anchor_seen[:len(points)], frame, ink)
+    for lab, seen in zip(labels, anchor_seen[len(points):]):
+        if seen or lab.always:
+            result.captions.append(_caption(lab, frame, ink))
+    for p, seen in zip(points, anchor_seen[:len(points)]):
+        if p.label and (seen or p.hidden != "omit"):
+            lab = Label(text=p.label, at=p.at, offset=(p.size / 2 + 3, -p.size / 2 - 2), color=p.color)
+            result.captions.append(_caption(lab, frame, ink, 1.0 if seen or p.hidden == "show" else FAINT))
+    return result
+
+
+def auto_color(background: str) -> str:
+    """White on a dark background, black on a light one (relative luminance 0.4 and up is light)."""
+    r, g, b = (c / 255.0 for c in colors.parse_color(background, "background"))
+    linear = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in (r, g, b)]
+    light = 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2] > 0.18
+    return "#000000" if light else "#ffffff"
+
+
+def _ink(color: str, ink: str) -> str:
+    return ink if color == AUTO else colors.css_color(color)
+
+
+def _stroke_marks(s: _Strokes, pieces, mine, screen, units) -> list:
+    """The seen runs of one style as one path, the hidden ones (in their style) as another; arrow heads."""
+    marks = []
+    index = np.flatnonzero(mine)
+    seg, t0, t1, seen = pieces.segment[index], pieces.t0[index], pieces.t1[index], pieces.seen[index]
+    for shown in (True, False):
+        if not shown and s.hidden == "omit":
+            continue
+        pick = seen == shown
+        d = _runs_data(seg[pick], t0[pick], t1[pick], screen, units)
+        if not d:
+            continue
+        dash, opacity = s.dash, 1.0
+        if not shown and s.hidden == "dashed":
+            dash = (3.0 * s.width + 1.0, 2.0 * s.width + 1.0)
+        elif not shown and s.hidden == "faint":
+            opacity = FAINT
+        marks.append(Mark(d, s.color, s.width, dash, opacity))
+    if s.arrow != "none" and len(index):
+        marks += _arrow_heads(s, seg, t0, t1, seen, screen, units)
+    return marks
+
+
+def _runs_data(seg, t0, t1, screen, units) -> str:
+    """Path data of runs: a run continuing the last one (next segment, from t = 0) joins its subpath."""
+    if len(seg) == 0:
+        return ""
+    a, b = screen[seg, 0], screen[seg, 1]
+    start = a + t0[:, None] * (b - a)
+    end = a + t1[:, None] * (b - a)
+    joins = np.r_[False, (seg[1:] == seg[:-1] + 1) & (t0[1:] == 0.0) & (t1[:-1] == 1.0)]
+    # Points: each run's start where it does not join, and every run's end.
+    new = ~joins
+    count = new.astype(np.int64) + 1
+    offsets = np.cumsum(count) - count
+    points = np.empty((int(count.sum()), 2))
+    points[offsets[new]] = start[new]
+    points[offsets + count - 1] = end
+    loop_starts = np.r_[offsets[new], len(points)]
+    grid = np.rint(points * units).astype(np.int64)
+    return grouped_path_data(grid, loop_starts, np.zeros(len(loop_starts) - 1, np.int64), 1, closed=False)[0]
+
+
+def _arrow_heads(s: _Strokes, seg, t0, t1, seen, screen, units) -> list:
+    """Filled heads at the polyline's last point (and first, for ``both``), if that end is seen."""
+    ends = []
+    segments_of = np.unique(seg)
+    last, first = segments_of.max(), segments_of.min()
+    end_seen = bool(seen[(seg == last)][-1]) if np.any(seg == last) else False
+    start_seen = bool(seen[(seg == first)][0]) if np.any(seg == first) else False
+    ends.append((screen[last, 1], screen[last, 1] - screen[last, 0], end_seen))
+    if s.arrow == "both":
+        ends.append((screen[first, 0], screen[first, 0] - screen[first, 1], start_seen))
+    marks = []
+    size = 4.0 * s.width + 4.0
+    for tip, direction, visible in ends:
+        length = float(np.hypot(*direction))
+        if length == 0 or (not visible and s.hidden == "omit"):
+            continue
+        along = direction / length
+        across = np.array([-along[1], along[0]])
+        corners = np.array([tip, tip - size * along + 0.35 * size * across, tip - size * along - 0.35 * size * across])
+        grid = np.rint(corners * units).astype(np.int64)
+        d = grouped_path_data(grid, np.array([0, 3]), np.zeros(1, np.int64), 1)[0]
+        marks.append(Mark(d, s.color, None, None, 1.0 if visible or s.hidden == "show" else FAINT))
+    return marks
+
+
+def _point_marks(points, seen, frame, ink) -> list:
+    """Markers of the points seen (and the hidden ones, faint, unless their style omits them)."""
+    if not points:
+        return []
+    units = frame.units
+    centre = frame.view.project(np.array([p.at for p in points], dtype=float))
+    marks = []
+    keys = {}
+    for i, p in enumerate(points):
+        shown = bool(seen[i])
+        if not shown and p.hidden == "omit":
+            continue
+        opacity = 1.0 if shown or p.hidden == "show" else FAINT
+        keys.setdefault((p.marker, _ink(p.color, ink), opacity, p.size), []).append(i)
+    for (marker, color, opacity, size), members in keys.items():
+        c = np.rint(centre[members] * units).astype(np.int64)
+        r = max(int(round(size / 2 * units)), 1)
+        if marker == "circle":
+            template, values = "M%d %da%d %d 0 1 0 %d 0a%d %d 0 1 0 %d 0z", [
+                c[:, 0] - r, c[:, 1], *(np.full(len(c), v) for v in (r, r, 2 * r, r, r, -2 * r))]
+        elif marker == "square":
+            template, values = "M%d %dh%dv%dh%dz", [c[:, 0] - r, c[:, 1] - r,
+                                                    *(np.full(len(c), v) for v in (2 * r, 2 * r, -2 * r))]
+        else:
+            template, values = "M%d %dl%d %dM%d %dl%d %d", [
+                c[:, 0] - r, c[:, 1] - r, np.full(len(c), 2 * r), np.full(len(c), 2 * r),
+                c[:, 0] - r, c[:, 1] + r, np.full(len(c), 2 * r), np.full(len(c), -2 * r)]
+        table = np.stack(values, axis=1)
+        d = (template * len(c)) % tuple(table.ravel().tolist())
+        d = d.replace(" -", "-")
+        width = max(size / 4, 1.0) if marker == "cross" else None
+        marks.append(Mark(d, color, width, None, opacity))
+    return marks
+
+
+def _caption(lab: Label, frame, ink, opacity: float = 1.0) -> Caption:
+    x, y = frame.view.project(np.asarray(lab.at, dtype=float))
+    u = frame.units
+    return Caption(int(round((x + lab.offset[0]) * u)), int(round((y + lab.offset[1]) * u)), lab.text,
+                   lab.size, _ink(lab.color, ink), lab.font, lab.anchor, opacity)
+
+
+def edge_strokes(frame, index: int, ink: str) -> _Strokes:
+    """A shape's edges as two-point polylines: its outline, its creases, or all its facet edges.
+
+    Edges are welded by their ends' exact coordinates. ``outline``: edges of
+    one facet (an open surface's border) and edges between a facet turned
+    towards the eye and one turned away (the silhouette, and an open
+    surface's folds). ``creases``: borders and edges whose facets' normals
+    differ by more than the shape's ``crease`` angle. They are judged
+    against the facets they lie on (not a smoothed surface).
+    """
+    shape = frame.scene.shapes[index]
+    facets = frame.facets
+    corners = facets.corners[facets.shape == index]
+    normals, _ = unit_normals(corners)              # as wound, not turned towards the eye
+    n, k = corners.shape[:2]
+    start = corners.reshape(-1, 3)
+    end = np.roll(corners, -1, axis=1).reshape(-1, 3)
+    proper = np.any(start != end, axis=1)
+    _, vertex = np.unique(start, axis=0, return_inverse=True)
+    vertex = vertex.reshape(-1)
+    following = np.roll(vertex.reshape(n, k), -1, axis=1).reshape(-1)
+    low, high = np.minimum(vertex, following)[proper], np.maximum(vertex, following)[proper]
+    facet = np.repeat(np.arange(n), k)[proper]
+    a, b = start[proper], end[proper]
+    key = low * (int(high.max()) + 1 if len(high) else 1) + high
+    order = np.argsort(key, kind="stable")
+    key, facet, a, b = key[order], facet[order], a[order], b[order]
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    count = np.diff(np.r_[first, len(key)])
+    other = facet[np.minimum(first + 1, len(facet) - 1)]
+    one, two = facet[first], np.where(count >= 2, other, -1)
+    mode = shape.edges
+    if mode == "all":
+        keep = np.ones(len(first), dtype=bool)
+    else:
+        border = count == 1
+        paired = two >= 0
+        n1, n2 = normals[one], normals[np.where(paired, two, one)]
+        if mode == "creases":
+            keep = border | (paired & (np.einsum("ij,ij->i", n1, n2) < np.cos(np.radians(shape.crease))))
+        else:
+            eye = frame.view.eye
+            keep = border | (paired & ((n1 @ eye > 0) != (n2 @ eye > 0)))
+    a, b = a[first][keep], b[first][keep]
+    points = np.stack([a, b], axis=1).reshape(-1, 3)
+    return _Strokes(points, np.arange(0, len(points) + 1, 2), shape, _ink(shape.edges_color, ink),
+                    shape.edges_width, None, shape.edges_hidden, 0.25, False)
+
+
+def axes_marks(axes: Axes, frame, ink: str):
+    """The axes as strokes and labels: three arrows, or a box with ticks, values and titles."""
+    color = _ink(axes.color, ink)
+    corners = frame.facets.corners.reshape(-1, 3)
+    style = dict(color=color, width=axes.width, dash=axes.dash, hidden=axes.hidden, snap=axes.snap)
+    text = dict(size=axes.size, color=color, font=axes.font)
+    if axes.style == "arrows":
+        origin = np.asarray(axes.origin, dtype=float)
+        length = axes.reach(corners)
+        strokes, labels = [], []
+        for i, name in enumerate(axes.labels):
+            tip = origin.copy()
+            tip[i] += length
+            strokes.append(_line_strokes(np.stack([origin, tip]), style, color, "end"))
+            beyond = origin.copy()
+            beyond[i] += length * 1.08
+            labels.append(Label(text=name, at=tuple(beyond), anchor="middle", offset=(0, axes.size / 3), **text))
+        return strokes, labels
+    return _box(axes.span(corners), axes, frame, style, text, color)
+
+
+def _line_strokes(points, style, color, arrow="none") -> _Strokes:
+    return _Strokes(np.asarray(points, dtype=float), np.array([0, len(points)]), None, color, style["width"],
+                    style["dash"], style["hidden"], style["snap"], True, arrow)
+
+
+def _box(span, axes: Axes, frame, style, text, color):
+    """A box's 12 edges; ticks, values and a title on one edge per axis, nearest the viewer."""
+    view = frame.view
+    corner = np.array([[span[0, i], span[1, j], span[2, k]] for k in (0, 1) for j in (0, 1) for i in (0, 1)])
+    pairs = [(c, c | bit) for c in range(8) for bit in (1, 2, 4) if not c & bit]
+    points = np.concatenate([corner[[a, b]] for a, b in pairs])
+    strokes = [_Strokes(points, np.arange(0, len(points) + 1, 2), None, color, style["width"], style["dash"],
+                        style["hidden"], style["snap"], True)]
+    centre = span.mean(axis=1)
+    diagonal = float(np.linalg.norm(span[:, 1] - span[:, 0]))
+    bottom = 0 if view.eye[2] >= 0 else 1
+    labels, tick_points = [], []
+    for axis in range(3):
+        others = [i for i in range(3) if i != axis]
+        if axis < 2:
+            # Of the two bottom edges along this axis, the nearer one.
+            choices = [(bottom, side) for side in (0, 1)]
+            edges = []
+            for z_side, side in choices:
+                at = np.empty(3)
+                at[2] = span[2, z_side]
+                at[others[0]] = span[others[0], side]
+                edges.append(at)
+        else:
+            edges = [np.array([span[0, i], span[1, j], 0.0]) for i in (0, 1) for j in (0, 1)]
+        mids = []
+        for at in edges:
+            mid = at.copy()
+            mid[axis] = centre[axis]
+            mids.append(mid)
+        mids = np.array(mids)
+        if axis < 2:
+            pick = int(np.argmin(view.depth(mids)))
+        else:
+            pick = int(np.argmin(view.project(mids)[:, 0]))
+        base = mids[pick]
+        outward = base - centre
+        outward[axis] = 0.0
+        if axis == 2:
+            outward[2] = 0.0
+        length = np.linalg.norm(outward)
+        outward = outward / length if length > 0 else np.eye(3)[others[0]]
+        values = (np.asarray(axes.ticks[axis], dtype=float) if isinstance(axes.ticks, tuple)
+                  else nice_ticks(span[axis, 0], span[axis, 1], axes.ticks))
+        values = values[(values >= span[axis, 0] - 1e-9 * diagonal) & (values <= span[axis, 1] + 1e-9 * diagonal)]
+        for value, shown in zip(values, tick_text(values)):
+            at = base.copy()
+            at[axis] = value
+            tick_points.append(np.stack([at, at + 0.025 * diagonal * outward]))
+            labels.append(Label(text=shown, at=tuple(at + 0.07 * diagonal * outward), anchor="middle",
+                                offset=(0, text["size"] / 3), **text))
+        title_at = base + 0.16 * diagonal * outward
+        labels.append(Label(text=axes.labels[axis], at=tuple(title_at), anchor="middle",
+                            offset=(0, text["size"] / 3), **{**text, "size": text["size"] * 1.15}))
+    if tick_points:
+        ticks = np.concatenate(tick_points)
+        strokes.append(_Strokes(ticks, np.arange(0, len(ticks) + 1, 2), None, color, style["width"], None,
+                                style["hidden"], style["snap"], True))
+    return strokes, labels
