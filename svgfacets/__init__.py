@@ -7,6 +7,7 @@
 
 __version__ = "0.1.0"
 
+from .elements import Axes, Label, Line, Point, curve, label, line, point
 from .figures import Figure, figure
 from .frame import Frame, prepare
 from .render import Stats, render
@@ -28,7 +29,7 @@ def __getattr__(name):
 
 
 __all__ = [
-    "Animation", "Box", "Camera", "Canvas", "Figure", "Frame", "Ground", "Lampshade", "Light", "Mesh",
+    "Animation", "Axes", "Box", "Label", "Line", "Point", "curve", "label", "line", "point", "Camera", "Canvas", "Figure", "Frame", "Ground", "Lampshade", "Light", "Mesh",
     "Pyramids", "Revolution", "Revolve", "Scene", "SceneError", "Sphere", "Stats", "Surface",
     "Torus", "box", "compare", "figure", "lampshade", "load_scene", "mesh", "prepare", "pyramids",
     "rasterize", "reference", "render", "revolution", "revolve", "seed_scene", "sphere",

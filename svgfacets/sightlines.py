@@ -102,8 +102,7 @@ def occluders(frame) -> Occluders:
     front = facets.two_sided[owner] | (facets.normal[owner] @ view.eye > 1e-12)
     closed = ~facets.two_sided[owner]
     # Smoothed corner normals: the area-weighted mean over the corners at one point.
-    _, vertex = np.unique(world.reshape(-1, 3), axis=0, return_inverse=True)
-    vertex = vertex.reshape(-1)
+    vertex = same_points(world.reshape(-1, 3))
     summed = np.zeros((int(vertex.max()) + 1 if len(vertex) else 0, 3))
     np.add.at(summed, vertex, np.repeat(cross, 3, axis=0))
     smooth = summed[vertex] / np.maximum(np.linalg.norm(summed[vertex], axis=1, keepdims=True), 1e-300)
@@ -113,6 +112,18 @@ def occluders(frame) -> Occluders:
     reach = np.linalg.norm(world - np.roll(world, -1, axis=1), axis=2).max(axis=1)
     ground = frame.scene.ground.polygon() if frame.scene.ground is not None else None
     return Occluders(world, view.project(world), normal, front, closed, corner_normal @ view.eye, reach, ground)
+
+
+def same_points(points: np.ndarray) -> np.ndarray:
+    """``(n,) int``: one label per distinct point (exact coordinates), by one lexicographic sort."""
+    if len(points) == 0:
+        return np.zeros(0, np.int64)
+    order = np.lexsort(points.T[::-1])
+    ordered = points[order]
+    new = np.r_[True, np.any(ordered[1:] != ordered[:-1], axis=1)]
+    label = np.empty(len(points), np.int64)
+    label[order] = np.cumsum(new) - 1
+    return label
 
 
 def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smooth=True) -> Pieces:

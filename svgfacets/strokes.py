@@ -18,7 +18,7 @@ import numpy as np
 from . import colors
 from .elements import AUTO, FAINT, Axes, Label, Line, Point, nice_ticks, tick_text
 from .geometry import unit_normals
-from .sightlines import cut, occluders
+from .sightlines import cut, occluders, same_points
 from .svg import grouped_path_data, number_text
 
 
@@ -96,11 +96,12 @@ def overlay(frame) -> Overlay:
     found = occluders(frame)
     # One segment array for everything: the polylines' segments, then a
     # point-like segment per marker and label.
-    segments, owner, snaps, smooth = [], [], [], []
+    segments, owner, snaps, smooth, links = [], [], [], [], []
     for number, s in enumerate(strokes):
         inner = np.ones(len(s.points) - 1, dtype=bool)
         inner[s.starts[1:-1] - 1] = False                      # no segment between two polylines
         first = np.flatnonzero(inner)
+        links.append(np.r_[False, first[1:] == first[:-1] + 1])     # continues the segment before it
         segments.append(np.stack([s.points[first], s.points[first + 1]], axis=1))
         owner.append(np.full(len(first), number))
         snaps.append(np.full(len(first), s.snap))
@@ -110,6 +111,8 @@ def overlay(frame) -> Overlay:
     owner.append(np.full(len(anchors), -1))
     snaps.append(np.full(len(anchors), 0.25))
     smooth.append(np.ones(len(anchors), dtype=bool))
+    links.append(np.zeros(len(anchors), dtype=bool))
+    link = np.concatenate(links)
     segments = np.concatenate(segments)
     owner = np.concatenate(owner)
     pieces = cut(segments, np.concatenate(snaps), frame, found, smooth=np.concatenate(smooth))
@@ -124,7 +127,7 @@ def overlay(frame) -> Overlay:
     lines = ~is_anchor
     for number, s in enumerate(strokes):
         mine = lines & (owner[pieces.segment] == number)
-        result.marks += _stroke_marks(s, pieces, mine, screen, units)
+        result.marks += _stroke_marks(s, pieces, mine, screen, link, units)
     result.marks += _point_marks(points, anchor_seen[:len(points)], frame, ink)
     for lab, seen in zip(labels, anchor_seen[len(points):]):
         if seen or lab.always:
@@ -148,7 +151,7 @@ def _ink(color: str, ink: str) -> str:
     return ink if color == AUTO else colors.css_color(color)
 
 
-def _stroke_marks(s: _Strokes, pieces, mine, screen, units) -> list:
+def _stroke_marks(s: _Strokes, pieces, mine, screen, link, units) -> list:
     """The seen runs of one style as one path, the hidden ones (in their style) as another; arrow heads."""
     marks = []
     index = np.flatnonzero(mine)
@@ -157,7 +160,7 @@ def _stroke_marks(s: _Strokes, pieces, mine, screen, units) -> list:
         if not shown and s.hidden == "omit":
             continue
         pick = seen == shown
-        d = _runs_data(seg[pick], t0[pick], t1[pick], screen, units)
+        d = _runs_data(seg[pick], t0[pick], t1[pick], screen, link, units)
         if not d:
             continue
         dash, opacity = s.dash, 1.0
@@ -171,14 +174,15 @@ def _stroke_marks(s: _Strokes, pieces, mine, screen, units) -> list:
     return marks
 
 
-def _runs_data(seg, t0, t1, screen, units) -> str:
-    """Path data of runs: a run continuing the last one (next segment, from t = 0) joins its subpath."""
+def _runs_data(seg, t0, t1, screen, link, units) -> str:
+    """Path data of runs: a run continuing the last one (the next segment of
+    its polyline, ``link``, from t = 0) joins its subpath."""
     if len(seg) == 0:
         return ""
     a, b = screen[seg, 0], screen[seg, 1]
     start = a + t0[:, None] * (b - a)
     end = a + t1[:, None] * (b - a)
-    joins = np.r_[False, (seg[1:] == seg[:-1] + 1) & (t0[1:] == 0.0) & (t1[:-1] == 1.0)]
+    joins = np.r_[False, (seg[1:] == seg[:-1] + 1) & link[seg[1:]] & (t0[1:] == 0.0) & (t1[:-1] == 1.0)]
     # Points: each run's start where it does not join, and every run's end.
     new = ~joins
     count = new.astype(np.int64) + 1
@@ -276,8 +280,7 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
     start = corners.reshape(-1, 3)
     end = np.roll(corners, -1, axis=1).reshape(-1, 3)
     proper = np.any(start != end, axis=1)
-    _, vertex = np.unique(start, axis=0, return_inverse=True)
-    vertex = vertex.reshape(-1)
+    vertex = same_points(start)
     following = np.roll(vertex.reshape(n, k), -1, axis=1).reshape(-1)
     low, high = np.minimum(vertex, following)[proper], np.maximum(vertex, following)[proper]
     facet = np.repeat(np.arange(n), k)[proper]
