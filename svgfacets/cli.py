@@ -161,7 +161,8 @@ def render_command(args) -> int:
     if to_stdout:
         sys.stdout.write(text)
     if args.verbose:
-        print(f"svgfacets: {stats.facets} facets, {stats.dropped} zero-area dropped, "
+        clipped = f"{stats.clipped} behind the near plane, " if stats.clipped else ""
+        print(f"svgfacets: {stats.facets} facets, {stats.dropped} zero-area dropped, {clipped}"
               f"{stats.culled} culled, {stats.hidden} hidden, {stats.drawn} drawn in {stats.paths} paths; "
               f"order: {stats.order}; {len(text.encode()):,} bytes of SVG; "
               f"{time.perf_counter() - started:.3f} s", file=sys.stderr)

@@ -1,7 +1,10 @@
 """``prepare(scene) -> Frame``: everything the stages need, derived from the scene once.
 
 A frame holds the tessellated facets with their normals (two-sided ones
-turned towards the eye) and ramp indices, the fitted view, the SVG's
+turned towards the eye) and ramp indices, in view space (the world itself
+for a parallel camera; warped, after clipping at the near plane, for a
+perspective one: :mod:`svgfacets.projection`) and in the world (for
+the cast shadow), the ground in view space, the fitted view, the SVG's
 integer coordinate units per px, the scene's size (for tolerances), the
 colour tables and whether the scene is one closed convex shape. Every stage
 after it takes the frame (or plain arrays), never the scene alone, so no
@@ -21,7 +24,7 @@ import numpy as np
 
 from .colors import hex_table
 from .facets import Facets, tessellate
-from .geometry import RELATIVE_TOLERANCE
+from .geometry import RELATIVE_TOLERANCE, unit_normals
 from .lighting import clamped, shade
 from .projection import View, fit_view
 from . import tolerance
@@ -40,7 +43,14 @@ class Frame:
     scene : Scene
         The scene with its tolerances resolved into step counts.
     facets : Facets
-        Every facet of nonzero area, normals towards the side seen, shaded.
+        Every facet of nonzero area, normals towards the side seen, shaded,
+        in view space (``view.warp``): what the stages order and draw.
+    world : Facets
+        The same facets in the world, unclipped, with their world normals
+        (``facets`` itself for a parallel view): what casts the shadow.
+    ground : (k, 3) float or None
+        The ground polygon in view space (``None``: no ground, or none of
+        it in front of the near plane).
     view : View
         The fitted projection.
     units : int
@@ -58,10 +68,14 @@ class Frame:
         One closed convex shape: culling alone orders it.
     made, dropped : int
         Facets tessellated, and of those the zero-area ones left out.
+    clipped : int
+        Perspective: facets with no part (of nonzero area) in front of the near plane.
     """
 
     scene: object
     facets: Facets
+    world: Facets
+    ground: np.ndarray | None
     view: View
     units: int
     size: float
@@ -71,6 +85,7 @@ class Frame:
     convex: bool
     made: int
     dropped: int
+    clipped: int = 0
 
     @property
     def tolerance(self) -> float:
@@ -78,32 +93,55 @@ class Frame:
         return RELATIVE_TOLERANCE * self.size
 
     def to_units(self, points: np.ndarray) -> np.ndarray:
-        """World points ``(..., 3)`` -> integer SVG coordinates ``(..., 2)``."""
+        """View-space points ``(..., 3)`` -> integer SVG coordinates ``(..., 2)``."""
         return snap(self.view.project(points), self.units)
 
 
 def prepare(scene) -> Frame:
     """Resolve tolerances, tessellate, fit the view, turn two-sided facets
-    towards the eye and shade: the :class:`Frame` every stage draws from."""
+    towards the eye, shade, and bring the facets into view space: the
+    :class:`Frame` every stage draws from."""
     scene = tolerance.resolve(scene)
     size = max([s.extent() for s in scene.shapes], default=1.0)
-    facets, dropped = tessellate(scene.shapes, size)
-    view = fit_view(scene, facets.corners)
+    world, dropped = tessellate(scene.shapes, size)
+    view = fit_view(scene, world.corners)
     # An open surface is seen from both sides: shade the side facing the eye.
-    away = facets.two_sided & (facets.normal @ view.eye < 0)
-    normal = np.where(away[:, None], -facets.normal, facets.normal)
+    away = world.two_sided & (view.facing(world.normal, world.corners) < 0)
+    normal = np.where(away[:, None], -world.normal, world.normal)
     # Each shape's rule for facets turned away from the light (unlit = "auto").
-    clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[facets.shape]
-    facets = facets.replace(normal=normal, index=shade(normal, scene.light, view.eye, clamp))
+    clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[world.shape]
+    world = world.replace(normal=normal, index=shade(normal, scene.light, view.eye_directions(world.corners), clamp))
+    facets = in_view(world, away, view, size)
+    ground = None
+    if scene.ground is not None:
+        polygon, kept = view.in_view(scene.ground.polygon()[None])
+        ground = polygon[0] if kept[0] else None
     precision = 1 if scene.canvas.precision is None else scene.canvas.precision
     palettes = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     shapes = scene.shapes
     return Frame(
-        scene=scene, facets=facets, view=view, units=10 ** precision, size=size,
+        scene=scene, facets=facets, world=world, ground=ground, view=view, units=10 ** precision, size=size,
         palettes=palettes, tables=np.stack([hex_table(p) for p in palettes]) if shapes else None,
         wire=np.array([s.style == "wireframe" for s in shapes], dtype=bool),
         convex=len(shapes) == 1 and shapes[0].convex and shapes[0].closed,
-        made=len(facets) + dropped, dropped=dropped)
+        made=len(world) + dropped, dropped=dropped, clipped=len(world) - len(facets))
+
+
+def in_view(world: Facets, away: np.ndarray, view: View, size: float) -> Facets:
+    """The world's facets in view space: clipped at the near plane, warped,
+    with view-space unit normals (turned as ``away`` turned the world's).
+
+    A parallel view returns ``world`` itself. Parts of zero area (by the
+    same rule as :func:`svgfacets.facets.tessellate`) are left out.
+    """
+    if not view.perspective:
+        return world
+    corners, kept = view.in_view(world.corners)
+    normal, areas = unit_normals(corners)
+    normal = np.where(away[kept][:, None], -normal, normal)
+    facets = world.take(kept).replace(corners=corners, normal=normal)
+    solid = areas > (RELATIVE_TOLERANCE * size) ** 2
+    return facets if solid.all() else facets.take(solid)
 
 
 def snap(screen: np.ndarray, units: int) -> np.ndarray:

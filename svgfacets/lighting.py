@@ -28,8 +28,9 @@ def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray
         ``direction`` (unit, towards the source), ``ambient``, ``diffuse``,
         ``specular_threshold``, ``specular_gain``, ``background_index`` and
         ``unlit`` (``"background"`` or ``"ambient"``).
-    eye : (3,) float
-        Unit vector towards the eye.
+    eye : (3,) or (n, 3) float
+        Unit vector towards the eye (a parallel view), or from each facet
+        to the eye (a perspective one).
     clamp : bool or (n,) bool, optional
         Facets whose cosine is clamped at 0 (the ``"ambient"`` rule); the
         others follow the ``"background"`` rule. By default, from
@@ -56,7 +57,7 @@ def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray
     clamp = np.broadcast_to(np.asarray(clamp, dtype=bool), cosine.shape)
     index = _trunc(light.ambient + light.diffuse * np.where(clamp, np.maximum(cosine, 0.0), cosine))
     reflected = 2 * cosine[:, None] * normals - s
-    mirror = reflected @ eye
+    mirror = reflected @ eye if np.ndim(eye) == 1 else np.einsum("ij,ij->i", reflected, eye)
     threshold = light.specular_threshold
     gain = light.specular_gain / max(1.0 - threshold, 1e-12)
     lit = (cosine > 0) & (mirror > threshold) & (index >= light.background_index)

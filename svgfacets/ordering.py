@@ -10,7 +10,7 @@ import numpy as np
 
 from . import pairs as pairing
 from .facets import Facets
-from .geometry import clip_above
+from .geometry import clip_above, clip_halfspace
 from .occlusion import survey
 from .pairs import overlap_pairs
 from .validate import SceneError
@@ -130,7 +130,8 @@ def arrange(frame) -> Arrangement:
             f"facets interleave): it would examine {need} of overlapping facets, over the pair budget "
             f"of {limit:,}; raise it with pair_budget = {max(counts, default=limit + 1)} in the scene "
             "file or the environment variable SVGFACETS_MAX_PAIRS", PairBudgetWarning, stacklevel=3)
-    return Arrangement(batches, slot, int((~visible).sum()), bool(frame.view.eye[2] >= 0))
+    above = frame.view.looks_down_on(frame.scene.ground.z) if frame.scene.ground is not None else True
+    return Arrangement(batches, slot, int((~visible).sum()), above)
 
 
 def ground_sides(frame, facets: Facets) -> tuple[list, int]:
@@ -146,18 +147,36 @@ def ground_sides(frame, facets: Facets) -> tuple[list, int]:
         # (socle()), then the sorted facets, whatever lies below the ground.
         return [facets], 0
     z = scene.ground.z
-    heights = facets.corners[..., 2]
-    above_eye = frame.view.eye[2] >= 0
+    above_eye = frame.view.looks_down_on(z)
+    if frame.view.perspective:
+        # The ground's plane in view space (a plane still, on the same side
+        # of it as in the world: svgfacets.projection.View.warp_plane).
+        # Written per component (shared corners get bit-equal values, so
+        # cuts match); values within the tolerance count as on the plane
+        # (a box standing on the ground is not cut by rounding).
+        normal, offset = frame.view.warp_plane((0.0, 0.0, 1.0), -z)
+        c = facets.corners
+        heights = c[..., 0] * normal[0] + c[..., 1] * normal[1] + c[..., 2] * normal[2] + offset
+        heights = np.where(np.abs(heights) <= frame.tolerance, 0.0, heights)
+        z = 0.0
+    else:
+        normal, heights = None, facets.corners[..., 2]
     if above_eye and heights.min() >= z:
         return [facets], 0                          # everything stands on the ground
     if not above_eye and heights.max() <= z:
         return [facets], 1                          # everything hangs below it
-    up, down = _side(facets, z, +1), _side(facets, z, -1)
+    up, down = _side(facets, z, +1, normal, heights), _side(facets, z, -1, normal, heights)
     return ([down, up], 1) if above_eye else ([up, down], 1)
 
 
-def _side(facets: Facets, z: float, sign: int) -> Facets:
-    """The parts of the facets above (sign +1) or below (-1) the plane z."""
+def _side(facets: Facets, z: float, sign: int, normal=None, heights=None) -> Facets:
+    """The parts of the facets above (sign +1) or below (-1) the plane z, or,
+    given a view-space plane's ``normal``, on that side of where ``heights``
+    (the plane's values at the corners) are 0."""
+    if normal is not None:
+        cut, count = clip_halfspace(facets.corners, sign * heights, width=2 * facets.corners.shape[1])
+        kept = count >= 3
+        return facets.take(kept).replace(corners=cut[kept])
     flip = np.array([1.0, 1.0, sign])
     cut, kept = clip_above(facets.corners * flip, sign * z)
     return facets.take(kept).replace(corners=cut[kept] * flip)

@@ -29,6 +29,7 @@ class Stats:
 
     facets: int = 0
     dropped: int = 0
+    clipped: int = 0    # perspective: facets wholly behind the near plane
     culled: int = 0
     hidden: int = 0     # polygons (facets or fragments) that later ones cover
     drawn: int = 0      # polygons drawn
@@ -63,13 +64,13 @@ XML_HEADER = '<?xml version="1.0" encoding="utf-8"?>\n'
 
 def compose(frame: Frame, arrangement: Arrangement, shadow: Layer | None, stats: Stats) -> Picture:
     """Draw each batch (hidden polygons left out, layers and silhouette) into a picture."""
-    stats.facets, stats.dropped = frame.made, frame.dropped
+    stats.facets, stats.dropped, stats.clipped = frame.made, frame.dropped, frame.clipped
     stats.culled, stats.order = arrangement.culled, arrangement.method
     ground = cover = None
-    if frame.scene.ground is not None:
-        cover = frame.to_units(frame.scene.ground.polygon())[None]
+    if frame.ground is not None:
+        cover = frame.to_units(frame.ground)[None]
         ground = Layer(polygons_data(cover), css_color(frame.scene.ground.color))
-    if ground is None or frame.view.eye[2] < 0:
+    if ground is None or not frame.view.looks_down_on(frame.scene.ground.z):
         shadow = None                           # no ground, or the shadow lies on the side not seen
     groups = [draw(frame, batch, cover if slot < arrangement.ground_slot else None, stats)
               for slot, batch in enumerate(arrangement.batches)]
@@ -82,7 +83,8 @@ def compose(frame: Frame, arrangement: Arrangement, shadow: Layer | None, stats:
 def describe(scene, stats: Stats) -> str:
     """The SVG's ``<desc>``: the canvas's own, or what the render did."""
     return scene.canvas.description or (
-        f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled, "
+        f"{stats.facets} facets, {stats.dropped} of zero area dropped, "
+        + (f"{stats.clipped} behind the near plane, " if stats.clipped else "") + f"{stats.culled} culled, "
         f"{stats.hidden} hidden; order: {stats.order or 'none'}; {stats.paths} paths")
 
 

@@ -30,6 +30,9 @@ SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 #: facets' own order, e.g. the pyramids' recursion).
 ORDERS = ("auto", "exact", "painter", "given")
 
+#: Camera projections: "parallel" (the seed's) and "perspective" (an eye at a finite distance).
+PROJECTIONS = ("parallel", "perspective")
+
 #: What a facet whose index ``ambient + diffuse * cos`` falls below the
 #: background index becomes (:class:`Light`, :func:`svgfacets.lighting.clamped`).
 UNLIT = ("auto", "background", "ambient")
@@ -72,19 +75,33 @@ class Canvas:
 
 @dataclass(frozen=True)
 class Camera:
-    """The seed's parallel projection.
+    """The seed's parallel projection, or a perspective one.
 
     ``alpha``: degrees of the eye above the horizontal (seed: 45).
     ``azimuth``: degrees, from +x towards +y, of the horizontal direction
     towards the eye (seed: 225, the eye on the side of negative x and y).
     ``zoom`` (px per unit) and ``origin`` ([x, y] px of the scene origin):
     chosen to fit the canvas when absent; given, they are the seed's.
+
+    ``projection = "perspective"`` puts the eye at ``target + distance *
+    eye``: a point at depth ``d`` along the eye vector (from the target)
+    lands at ``origin + zoom * distance / (distance - d) * (right, -up)``
+    (its coordinates from the target), so ``zoom`` holds on the plane
+    through the target, and ``origin`` is where the target lands.
+    ``target`` defaults to the centre of the box around the scene, and
+    ``distance`` to where the scene's bounding sphere fills about 40
+    degrees of view (:func:`svgfacets.projection.perspective_view`).
+    A parallel camera reads neither (a scene switches ``projection`` alone).
     """
 
     alpha: Annotated[float, Bounds(-90, 90)] = 45.0
     azimuth: Annotated[float, Bounds(-360, 720)] = 225.0
     zoom: Annotated[float, Bounds(0, low_open=True)] | None = None
     origin: Vec2 | None = None
+    projection: Literal[PROJECTIONS] = "parallel"
+    distance: Annotated[float, Bounds(0, low_open=True), Meaning(
+        "perspective only: from the target to the eye, in scene units")] | None = None
+    target: Annotated[Vec3, Meaning("perspective only: the point looked at")] | None = None
 
     def __post_init__(self):
         _set(self, "alpha", checked(self, "alpha"))
@@ -93,6 +110,10 @@ class Camera:
             _set(self, "zoom", checked(self, "zoom"))
         if self.origin is not None:
             _set(self, "origin", checked(self, "origin"))
+        choice(self.projection, "projection", PROJECTIONS)
+        for name in ("distance", "target"):          # kept under "parallel" too: switching back and forth
+            if getattr(self, name) is not None:
+                _set(self, name, checked(self, name))
 
 
 @dataclass(frozen=True)

@@ -66,8 +66,11 @@ def shadow_layer(frame) -> Layer | None:
     ground = frame.scene.ground
     if ground is None or not ground.shadow:
         return None
-    facets = frame.facets
+    # Cast in the world, along the parallel light, by every facet (those
+    # behind the eye too); then brought into view space like the ground.
+    facets = frame.world
     polygons = cast_shadow(facets.corners, facets.normal, facets.two_sided, frame.scene.light.direction, ground.z)
+    polygons = frame.view.in_view(polygons)[0]
     if len(polygons) == 0:
         return None
     flat = frame.view.project(polygons)

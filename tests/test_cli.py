@@ -314,7 +314,8 @@ def test_debug_shows_traceback(tmp_path, capsys):
     assert "Traceback (most recent call last)" in err
     assert "SceneError" in err
     assert err.splitlines()[-1] == (f"svgfacets: error: {scene}: camera.alpah: unknown key; "
-                                    "did you mean 'alpha'? (valid: alpha, azimuth, origin, zoom)")
+                                    "did you mean 'alpha'? (valid: alpha, azimuth, distance, origin, "
+                                    "projection, target, zoom)")
 
 
 def test_missing_scene_file(tmp_path, capsys):

@@ -4,7 +4,14 @@
 stages as :func:`svgfacets.render`); :func:`zbuffer` finds the nearest of
 them at each sample, independently of any order; and
 :func:`wrong_pixels_against_zbuffer` counts the pixels of the cairosvg
-raster whose colour is not that nearest facet's. Shared by the tests
+raster whose colour is not that nearest facet's.
+
+A perspective camera gets its own z-buffer, which shares nothing with the
+renderer's view space (:meth:`svgfacets.projection.View.warp`):
+:func:`perspective_zbuffer` projects the world facets by the camera's
+formula, culls them by the eye point, clips them at the near plane and
+finds the nearest at each sample by casting the ray from the eye through
+it onto each facet's world plane; the ground takes part as an occluder. Shared by the tests
 (``tests/helpers.py``) and ``svgfacets bench``.
 """
 
@@ -12,8 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..colors import parse_color
 from ..frame import prepare
-from ..geometry import depth_planes, pad_corners, signed_area2
+from ..geometry import clip_halfspace, depth_planes, pad_corners, signed_area2
 from ..ordering import arrange
 from ..render import render
 from .raster import rasterize
@@ -23,7 +31,7 @@ def draw_list(scene):
     """The visible facets as the pipeline orders them: screen polygons (px) and colours.
 
     Returns ``(screen (n, K, 2) float, rgb (n, 3) uint8, shape (n,) int,
-    depth (n, K) float)``: per batch (side of the ground), first the facets
+    depth (n, K) float)`` (view-space depth: :mod:`svgfacets.projection`): per batch (side of the ground), first the facets
     that overlap nothing, then the ordered ones (or their fragments). The
     tests rasterise this independently of the SVG.
     """
@@ -118,18 +126,102 @@ def zbuffer(polygons, depths, width, height, factor=4):
     return winner.reshape(h, w)
 
 
+def perspective_zbuffer(frame, width, height, factor=4):
+    """Nearest world facet at each of ``factor`` x ``factor`` samples per pixel, seen from the eye.
+
+    For a perspective ``frame`` (:func:`svgfacets.prepare`), from its world
+    facets (``frame.world``: their colours are the render's) and the
+    camera's numbers only: a facet of a closed shape is kept when its
+    normal points towards the eye point (``N . (E - p) > 0``); each is
+    clipped at the near plane (``d <= distance - near``, d measured from
+    the target along the eye vector) and projected by the camera's formula
+    ``origin + zoom * D / (D - d) * (r, -u)``; at each sample inside it, the
+    ray from the eye through the sample's point on the target's plane meets
+    the facet's plane at ``E + t (P - E)``, and the least ``t`` wins (equal
+    ``t`` keep the lower index). The ground polygon takes part last.
+
+    Returns ``(winner (h * factor, w * factor) int, rgb (n, 3) uint8,
+    ground int)``: an index into ``rgb`` (-1: nothing), and the ground's
+    index (-1 without a ground).
+    """
+    view, world = frame.view, frame.world
+    eye, right, up, target = (np.asarray(v, float) for v in (view.eye, view.right, view.up, view.target))
+    distance, zoom = view.distance, view.zoom
+    origin = np.asarray(view.target_screen())
+    point = target + distance * eye
+    facing = np.einsum("ij,ij->i", world.normal, point - world.corners.mean(axis=1))
+    keep = world.two_sided | (facing > 0)
+    corners, normals = world.corners[keep], world.normal[keep]
+    rgb = frame.palettes[world.shape[keep], world.index[keep]]
+    ground = -1
+    if frame.scene.ground is not None:
+        polygon = pad_corners(frame.scene.ground.polygon(), max(corners.shape[1], len(frame.scene.ground.corners)))
+        corners = np.concatenate([pad_corners(corners, polygon.shape[0]), polygon[None]])
+        normals = np.concatenate([normals, [[0.0, 0.0, 1.0]]])
+        rgb = np.concatenate([rgb, [[0, 0, 0]]]).astype(np.uint8)
+        ground = len(corners) - 1
+    depth_along = np.einsum("nkj,j->nk", corners - target, eye)
+    ahead = (distance - view.near) - depth_along
+    corners, count = clip_halfspace(corners, ahead, width=corners.shape[1] + 1)
+    rel = np.where((count >= 3)[:, None, None], corners - target, 0.0)     # none behind the eye
+    d, r, u = rel @ eye, rel @ right, rel @ up
+    scale = distance / (distance - d)
+    screen = origin + zoom * scale[..., None] * np.stack([r, -u], axis=-1)
+    area = 0.5 * np.abs(signed_area2(screen))
+    usable = (count >= 3) & (area > 1e-9)
+    big = screen * factor
+    w, h = width * factor, height * factor
+    best = np.full(h * w, np.inf)
+    winner = np.full(h * w, -1, dtype=np.int64)
+    chosen = np.flatnonzero(usable)
+    anchor = corners.mean(axis=1)
+    for chunk in np.array_split(chosen, max(1, len(chosen) // 3000)):
+        if len(chunk) == 0:
+            continue
+        part = big[chunk]
+        facet, px, py = pixel_candidates(part, w, h)
+        samples = np.stack([px + 0.5, py + 0.5], axis=1)
+        inside = np.all(edge_values(part, facet, samples) >= 0, axis=1)
+        index, px, py = chunk[facet[inside]], px[inside], py[inside]
+        # The sample's point on the target's plane, and the ray to it from the eye.
+        a = ((px + 0.5) / factor - origin[0]) / zoom
+        b = -((py + 0.5) / factor - origin[1]) / zoom
+        ray = a[:, None] * right + b[:, None] * up - distance * eye
+        n = normals[index]
+        t = np.einsum("ij,ij->i", n, anchor[index] - point) / np.einsum("ij,ij->i", n, ray)
+        flat = py * w + px
+        order = np.lexsort((index, t, flat))
+        flat, t, index = flat[order], t[order], index[order]
+        first = np.r_[True, flat[1:] != flat[:-1]]
+        flat, t, index = flat[first], t[first], index[first]
+        better = t < best[flat]
+        best[flat[better]] = t[better]
+        winner[flat[better]] = index[better]
+    return winner.reshape(h, w), rgb, ground
+
+
 def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
     """Pixels whose colour is not that of the nearest facet, away from edges.
 
-    The facets are the render's own visible ones (:func:`draw_list`).
+    The facets are the render's own visible ones (:func:`draw_list`); for a
+    perspective camera, the world facets seen from the eye
+    (:func:`perspective_zbuffer`, independent of the renderer's warp), with
+    the ground: its pixels must show its colour, its shadow's, or a blend
+    of the two (a pixel the shadow's edge crosses).
     A pixel counts when all its ``factor**2`` samples see the same facet and
     its 8 neighbours do too (the 1 px band around edges is left out); it is
     wrong when its cairosvg colour differs from that facet's colour by more
     than 2 levels in some channel. Returns ``(wrong, checked)``.
     """
-    screen, rgb, _, depth = draw_list(scene)
     width, height = scene.canvas.width * scale, scene.canvas.height * scale
-    winner = zbuffer(screen * scale, depth, width, height, factor)
+    ground = -1
+    if scene.camera.projection == "perspective":
+        if scale != 1:
+            raise ValueError("the perspective z-buffer samples the canvas at scale 1 only")
+        winner, rgb, ground = perspective_zbuffer(prepare(scene), width, height, factor)
+    else:
+        screen, rgb, _, depth = draw_list(scene)
+        winner = zbuffer(screen * scale, depth, width, height, factor)
     blocks = winner.reshape(height, factor, width, factor)
     first = blocks[:, 0, :, 0]
     uniform = np.all(blocks == first[:, None, :, None], axis=(1, 3)) & (first >= 0)
@@ -142,4 +234,13 @@ def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
     raster = rasterize(render(scene), scale=scale)[..., :3].astype(int)
     expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
     wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
+    if ground >= 0:
+        # The ground's pixels: lit, shadowed, or a blend of the two where
+        # the shadow's edge crosses them (within 2 levels of that segment).
+        lit, dark = (np.array(parse_color(c), float) for c in (scene.ground.color, scene.ground.shadow_color))
+        on = first == ground
+        step = dark - lit
+        t = np.clip(((raster[on] - lit) @ step) / max(float(step @ step), 1e-12), 0.0, 1.0)
+        off = np.abs(raster[on] - (lit + t[:, None] * step)).max(axis=1) > 2
+        wrong[on] = checked[on] & off
     return int(wrong.sum()), int(checked.sum())

@@ -156,9 +156,11 @@ def reference(scene, scale: float = 1, samples: int = 1, chunk: int = CHUNK) -> 
     Raises
     ------
     NotImplementedError
-        For a shape kind other than sphere, torus, surface and revolution, or
-        a wireframe shape.
+        For a shape kind other than sphere, torus, surface and revolution, a
+        wireframe shape, or a perspective camera.
     """
+    if scene.camera.projection != "parallel":
+        raise NotImplementedError("reference: the analytic reference traces the parallel camera only")
     samples = int(samples)
     if samples < 1:
         raise ValueError(f"samples must be >= 1, got {samples}")
