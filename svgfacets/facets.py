@@ -22,7 +22,9 @@ class Facets:
         Index of the shape each facet came from (into ``Scene.shapes``).
     normal : (n, 3) float64
         Unit normals; for a two-sided facet, turned towards the eye once
-        the frame is prepared (:func:`svgfacets.frame.prepare`).
+        the frame is prepared (:func:`svgfacets.frame.prepare`). A frame's
+        ``facets`` are in view space, corners and normals
+        (:mod:`svgfacets.projection`); its ``world`` keeps the world's.
     index : (n,) int64
         Ramp index (0..255) from the lighting; 0 until shaded.
     two_sided : (n,) bool

@@ -302,11 +302,12 @@ def perspective_view(alpha: float, azimuth: float, zoom, origin, target, distanc
     reach = float(probe.along(points).max())
     inside = reach > distance - probe.near
     if inside and zoom is None:
+        least = reach / (1 - NEAR)            # the near plane stays NEAR * distance in front of the eye
         raise SceneError("camera.distance", (
-            f"must be more than {reach + probe.near:.6g} for the zoom to be fitted: the scene reaches "
-            f"{reach:.6g} from the target towards the eye (the eye stands {distance:g} from it, the near "
-            f"plane {probe.near:.3g} in front of the eye); or give camera.zoom, and what lies behind "
-            "the near plane is clipped"))
+            f"must be more than {least * (1 + 1e-6):.6g} for the zoom to be fitted: the scene reaches "
+            f"{reach:.6g} from the target towards the eye, and the near plane lies a hundredth of the "
+            f"distance in front of the eye (got distance = {distance:g}); or give camera.zoom, and what "
+            "lies behind the near plane is clipped"))
     offset = np.array([target @ right, -(target @ up)])        # the target's own screen offset
     fitted = None
     if zoom is None or (origin is None and not inside):

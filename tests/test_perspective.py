@@ -242,6 +242,12 @@ def test_the_eye_inside_the_scene_needs_a_zoom():
                                                     target=(0, 2, 0.5), distance=4)))
     assert info.value.key == "camera.distance"
     assert "must be more than" in info.value.message and "camera.zoom" in info.value.message
+    least = float(info.value.message.split("must be more than ")[1].split(" ")[0])
+    fitted = Scene(boxes, camera=Camera(projection="perspective", alpha=5, azimuth=270, target=(0, 2, 0.5),
+                                        distance=least), canvas=Canvas(width=120, height=100))
+    stats = svgfacets.Stats()
+    svgfacets.render(fitted, stats=stats)                   # the distance it names is allowed
+    assert stats.clipped == 0
     stats = svgfacets.Stats()
     scene = Scene(boxes, camera=Camera(projection="perspective", alpha=5, azimuth=270, target=(0, 2, 0.5),
                                        distance=4, zoom=80), canvas=Canvas(width=120, height=100))
