@@ -110,7 +110,7 @@ def occluders(frame) -> Occluders:
     shallow = np.einsum("ij,ij->i", smooth, own) > np.cos(np.radians(CREASE))
     corner_normal = np.where(shallow[:, None], smooth, own).reshape(-1, 3, 3)
     reach = np.linalg.norm(world - np.roll(world, -1, axis=1), axis=2).max(axis=1)
-    ground = frame.scene.ground.polygon() if frame.scene.ground is not None else None
+    ground = getattr(frame, "ground", None)          # in view space, like the facets
     return Occluders(world, view.project(world), normal, front, closed, corner_normal @ view.eye, reach, ground)
 
 
@@ -239,9 +239,11 @@ def _only(interval, mask):
 
 def _ground_events(world, screen, near, ground: np.ndarray, view):
     """Events of the ground: covered (winding of its fan triangles) and more than ``near`` beyond its plane."""
-    up = np.sign(view.eye[2])
-    if up == 0 or len(ground) < 3:
+    plane = np.cross(ground[1] - ground[0], ground[2] - ground[0])
+    facing = float(plane @ view.eye)
+    if facing == 0 or len(ground) < 3:
         return None
+    plane = plane * np.sign(facing) / np.linalg.norm(plane)             # towards the eye
     corners = view.project(ground)
     fan = np.stack([np.zeros(len(ground) - 2, np.int64), np.arange(1, len(ground) - 1),
                     np.arange(2, len(ground))], axis=1)
@@ -255,8 +257,8 @@ def _ground_events(world, screen, near, ground: np.ndarray, view):
     sign = np.tile(np.sign(area), count)[:, None]
     start, step = screen[seg, 0], screen[seg, 1] - screen[seg, 0]
     sedge = np.roll(q, -1, axis=1) - q
-    height_a = up * (world[seg, 0, 2] - ground[0, 2])
-    height_u = up * (world[seg, 1, 2] - world[seg, 0, 2])
+    height_a = (world[seg, 0] - ground[0]) @ plane
+    height_u = (world[seg, 1] - world[seg, 0]) @ plane
     alpha = np.column_stack([sign * _cross2(sedge, start[:, None] - q), -height_a - near[seg]])
     beta = np.column_stack([sign * _cross2(sedge, step[:, None]), -height_u])
     lo, hi, inside = _interval(alpha, beta)

@@ -67,6 +67,7 @@ class _Strokes:
     snap: float
     smooth: bool                # judged against the smooth surface (curves), or the facets (edges)
     arrow: str = "none"
+    world: bool = True          # points in the world (else already in view space: the facets' edges)
 
 
 def overlay(frame) -> Overlay:
@@ -101,12 +102,19 @@ def overlay(frame) -> Overlay:
         inner = np.ones(len(s.points) - 1, dtype=bool)
         inner[s.starts[1:-1] - 1] = False                      # no segment between two polylines
         first = np.flatnonzero(inner)
+        a, b = s.points[first], s.points[first + 1]
+        if s.world:             # in front of a perspective camera's near plane, into view space
+            a, b, kept = frame.view.clip_segments(a, b)
+            first, a, b = first[kept], frame.view.warp(a[kept]), frame.view.warp(b[kept])
         links.append(np.r_[False, first[1:] == first[:-1] + 1])     # continues the segment before it
-        segments.append(np.stack([s.points[first], s.points[first + 1]], axis=1))
+        segments.append(np.stack([a, b], axis=1))
         owner.append(np.full(len(first), number))
         snaps.append(np.full(len(first), s.snap))
         smooth.append(np.full(len(first), s.smooth))
     anchors = np.array([p.at for p in points] + [lab.at for lab in labels], dtype=float).reshape(-1, 3)
+    before_eye = _in_front(frame.view, anchors)
+    anchors = frame.view.warp(np.where(before_eye[:, None], anchors, frame.view.target if
+                                       frame.view.distance is not None else 0.0))
     segments.append(np.stack([anchors, anchors], axis=1))
     owner.append(np.full(len(anchors), -1))
     snaps.append(np.full(len(anchors), 0.25))
@@ -124,19 +132,29 @@ def overlay(frame) -> Overlay:
     first_anchor = len(segments) - len(anchors)
     is_anchor = pieces.segment >= first_anchor
     anchor_seen[pieces.segment[is_anchor] - first_anchor] = pieces.seen[is_anchor]
+    anchor_seen &= before_eye
     lines = ~is_anchor
     for number, s in enumerate(strokes):
         mine = lines & (owner[pieces.segment] == number)
         result.marks += _stroke_marks(s, pieces, mine, screen, link, units)
-    result.marks += _point_marks(points, anchor_seen[:len(points)], frame, ink)
-    for lab, seen in zip(labels, anchor_seen[len(points):]):
-        if seen or lab.always:
-            result.captions.append(_caption(lab, frame, ink))
-    for p, seen in zip(points, anchor_seen[:len(points)]):
-        if p.label and (seen or p.hidden != "omit"):
+    at = frame.view.project(anchors)
+    result.marks += _point_marks(points, anchor_seen[:len(points)],
+                                 at[:len(points)], before_eye[:len(points)], frame, ink)
+    for lab, seen, place, ok in zip(labels, anchor_seen[len(points):], at[len(points):], before_eye[len(points):]):
+        if ok and (seen or lab.always):
+            result.captions.append(_caption(lab, place, frame, ink))
+    for p, seen, place, ok in zip(points, anchor_seen[:len(points)], at[:len(points)], before_eye[:len(points)]):
+        if ok and p.label and (seen or p.hidden != "omit"):
             lab = Label(text=p.label, at=p.at, offset=(p.size / 2 + 3, -p.size / 2 - 2), color=p.color)
-            result.captions.append(_caption(lab, frame, ink, 1.0 if seen or p.hidden == "show" else FAINT))
+            result.captions.append(_caption(lab, place, frame, ink, 1.0 if seen or p.hidden == "show" else FAINT))
     return result
+
+
+def _in_front(view, points) -> np.ndarray:
+    """Points a perspective camera sees in front of its near plane (all, for a parallel one)."""
+    if view.distance is None:
+        return np.ones(len(points), dtype=bool)
+    return view.ahead(points) > 0
 
 
 def auto_color(background: str) -> str:
@@ -220,17 +238,16 @@ def _arrow_heads(s: _Strokes, seg, t0, t1, seen, screen, units) -> list:
     return marks
 
 
-def _point_marks(points, seen, frame, ink) -> list:
+def _point_marks(points, seen, centre, before_eye, frame, ink) -> list:
     """Markers of the points seen (and the hidden ones, faint, unless their style omits them)."""
     if not points:
         return []
     units = frame.units
-    centre = frame.view.project(np.array([p.at for p in points], dtype=float))
     marks = []
     keys = {}
     for i, p in enumerate(points):
         shown = bool(seen[i])
-        if not shown and p.hidden == "omit":
+        if not before_eye[i] or (not shown and p.hidden == "omit"):
             continue
         opacity = 1.0 if shown or p.hidden == "show" else FAINT
         keys.setdefault((p.marker, _ink(p.color, ink), opacity, p.size), []).append(i)
@@ -255,8 +272,8 @@ def _point_marks(points, seen, frame, ink) -> list:
     return marks
 
 
-def _caption(lab: Label, frame, ink, opacity: float = 1.0) -> Caption:
-    x, y = frame.view.project(np.asarray(lab.at, dtype=float))
+def _caption(lab: Label, place, frame, ink, opacity: float = 1.0) -> Caption:
+    x, y = place
     u = frame.units
     return Caption(int(round((x + lab.offset[0]) * u)), int(round((y + lab.offset[1]) * u)), lab.text,
                    lab.size, _ink(lab.color, ink), lab.font, lab.anchor, opacity)
@@ -307,13 +324,13 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
     a, b = a[first][keep], b[first][keep]
     points = np.stack([a, b], axis=1).reshape(-1, 3)
     return _Strokes(points, np.arange(0, len(points) + 1, 2), shape, _ink(shape.edges_color, ink),
-                    shape.edges_width, None, shape.edges_hidden, 0.25, False)
+                    shape.edges_width, None, shape.edges_hidden, 0.25, False, world=False)
 
 
 def axes_marks(axes: Axes, frame, ink: str):
     """The axes as strokes and labels: three arrows, or a box with ticks, values and titles."""
     color = _ink(axes.color, ink)
-    corners = frame.facets.corners.reshape(-1, 3)
+    corners = frame.world.corners.reshape(-1, 3)
     style = dict(color=color, width=axes.width, dash=axes.dash, hidden=axes.hidden, snap=axes.snap)
     text = dict(size=axes.size, color=color, font=axes.font)
     if axes.style == "arrows":
@@ -367,10 +384,11 @@ def _box(span, axes: Axes, frame, style, text, color):
             mid[axis] = centre[axis]
             mids.append(mid)
         mids = np.array(mids)
+        seen_at = view.warp(mids) if np.all(_in_front(view, mids)) else mids
         if axis < 2:
-            pick = int(np.argmin(view.depth(mids)))
+            pick = int(np.argmin(view.depth(seen_at)))
         else:
-            pick = int(np.argmin(view.project(mids)[:, 0]))
+            pick = int(np.argmin(view.project(seen_at)[:, 0]))
         base = mids[pick]
         outward = base - centre
         outward[axis] = 0.0
