@@ -20,7 +20,6 @@ from typing import Annotated, Literal
 import numpy as np
 
 from . import colors
-from .colors import Color
 from .expression import as_function, evaluate_finite
 from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked, choice,
                        number, text, vector)

@@ -19,7 +19,7 @@ from . import colors
 from .elements import AUTO, FAINT, Axes, Label, Line, Point, nice_ticks, tick_text
 from .geometry import unit_normals
 from .sightlines import cut, occluders, same_points
-from .svg import grouped_path_data, number_text
+from .svg import grouped_path_data
 
 
 @dataclass
@@ -59,7 +59,6 @@ class _Strokes:
 
     points: np.ndarray
     starts: np.ndarray
-    style: object               # a Line (or Axes, or Shape edges) holding the stroke style
     color: str
     width: float
     dash: tuple | None
@@ -81,7 +80,7 @@ def overlay(frame) -> Overlay:
     for mark in scene.marks:
         if isinstance(mark, Line):
             points_ = mark.polyline()
-            strokes.append(_Strokes(points_, np.array([0, len(points_)]), mark, _ink(mark.color, ink), mark.width,
+            strokes.append(_Strokes(points_, np.array([0, len(points_)]), _ink(mark.color, ink), mark.width,
                                     mark.dash, mark.hidden, mark.snap, True, mark.arrow))
         elif isinstance(mark, Point):
             points.append(mark)
@@ -133,9 +132,9 @@ def overlay(frame) -> Overlay:
     is_anchor = pieces.segment >= first_anchor
     anchor_seen[pieces.segment[is_anchor] - first_anchor] = pieces.seen[is_anchor]
     anchor_seen &= before_eye
-    lines = ~is_anchor
+    piece_owner = np.where(is_anchor, -1, owner[pieces.segment])
     for number, s in enumerate(strokes):
-        mine = lines & (owner[pieces.segment] == number)
+        mine = piece_owner == number
         result.marks += _stroke_marks(s, pieces, mine, screen, link, units)
     at = frame.view.project(anchors)
     result.marks += _point_marks(points, anchor_seen[:len(points)],
@@ -323,7 +322,7 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
             keep = border | (paired & ((n1 @ eye > 0) != (n2 @ eye > 0)))
     a, b = a[first][keep], b[first][keep]
     points = np.stack([a, b], axis=1).reshape(-1, 3)
-    return _Strokes(points, np.arange(0, len(points) + 1, 2), shape, _ink(shape.edges_color, ink),
+    return _Strokes(points, np.arange(0, len(points) + 1, 2), _ink(shape.edges_color, ink),
                     shape.edges_width, None, shape.edges_hidden, 0.25, False, world=False)
 
 
@@ -349,7 +348,7 @@ def axes_marks(axes: Axes, frame, ink: str):
 
 
 def _line_strokes(points, style, color, arrow="none") -> _Strokes:
-    return _Strokes(np.asarray(points, dtype=float), np.array([0, len(points)]), None, color, style["width"],
+    return _Strokes(np.asarray(points, dtype=float), np.array([0, len(points)]), color, style["width"],
                     style["dash"], style["hidden"], style["snap"], True, arrow)
 
 
@@ -359,7 +358,7 @@ def _box(span, axes: Axes, frame, style, text, color):
     corner = np.array([[span[0, i], span[1, j], span[2, k]] for k in (0, 1) for j in (0, 1) for i in (0, 1)])
     pairs = [(c, c | bit) for c in range(8) for bit in (1, 2, 4) if not c & bit]
     points = np.concatenate([corner[[a, b]] for a, b in pairs])
-    strokes = [_Strokes(points, np.arange(0, len(points) + 1, 2), None, color, style["width"], style["dash"],
+    strokes = [_Strokes(points, np.arange(0, len(points) + 1, 2), color, style["width"], style["dash"],
                         style["hidden"], style["snap"], True)]
     centre = span.mean(axis=1)
     diagonal = float(np.linalg.norm(span[:, 1] - span[:, 0]))
@@ -410,6 +409,6 @@ def _box(span, axes: Axes, frame, style, text, color):
                             offset=(0, text["size"] / 3), **{**text, "size": text["size"] * 1.15}))
     if tick_points:
         ticks = np.concatenate(tick_points)
-        strokes.append(_Strokes(ticks, np.arange(0, len(ticks) + 1, 2), None, color, style["width"], None,
+        strokes.append(_Strokes(ticks, np.arange(0, len(ticks) + 1, 2), color, style["width"], None,
                                 style["hidden"], style["snap"], True))
     return strokes, labels

@@ -10,6 +10,7 @@ so that ``svgfacets bench`` can use them; they are imported from there.
 
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -304,3 +305,12 @@ meridians = 16
 parallels = 8
 ramp = "blue"
 """
+
+
+def eye_basis(alpha, azimuth):
+    """The README's eye, right and up vectors, written out here."""
+    a, z = math.radians(alpha), math.radians(azimuth)
+    eye = np.array([math.cos(a) * math.cos(z), math.cos(a) * math.sin(z), math.sin(a)])
+    right = np.array([-math.sin(z), math.cos(z), 0.0])
+    up = np.array([-math.sin(a) * math.cos(z), -math.sin(a) * math.sin(z), math.cos(a)])
+    return eye, right, up

@@ -46,7 +46,7 @@ import pytest
 import svgfacets
 from svgfacets import Camera, Canvas, Ground, Light, Scene, SceneError
 from svgfacets import Stats, prepare
-from helpers import classify_raster, plain_ids, sphere_figure_classes
+from helpers import classify_raster, eye_basis, plain_ids, sphere_figure_classes
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 WHITE = "#ffffff"
@@ -102,15 +102,6 @@ def description(text):
 
 def has_shadow(text):
     return 'clip-path="url(#ground)"' in plain_ids(text)
-
-
-def eye_basis(alpha, azimuth):
-    """The README's eye, right and up vectors, written out here."""
-    a, z = math.radians(alpha), math.radians(azimuth)
-    eye = np.array([math.cos(a) * math.cos(z), math.cos(a) * math.sin(z), math.sin(a)])
-    right = np.array([-math.sin(z), math.cos(z), 0.0])
-    up = np.array([-math.sin(a) * math.cos(z), -math.sin(a) * math.sin(z), math.cos(a)])
-    return eye, right, up
 
 
 def hull_area_perimeter(points):

@@ -14,7 +14,7 @@ import pytest
 
 import svgfacets
 from svgfacets import sightlines
-from svgfacets.elements import Axes, curve, label, line, nice_ticks, point, tick_text
+from svgfacets.elements import Axes, label, line, nice_ticks, point, tick_text
 from svgfacets.measure.oracle import seen_by_brute_force
 from svgfacets.measure.raster import rasterize
 from svgfacets.scene import scene_from_dict

@@ -34,19 +34,10 @@ from svgfacets.geometry import signed_area2
 from svgfacets.lighting import shade
 from svgfacets.measure.oracle import wrong_pixels_against_zbuffer
 from svgfacets.projection import HALF_ANGLE, NEAR
-from helpers import classify_raster, parse_path, plain_ids
+from helpers import classify_raster, eye_basis, parse_path, plain_ids
 
 GALLERY = Path(__file__).resolve().parent.parent / "gallery"
 WHITE = "#ffffff"
-
-
-def eye_basis(alpha, azimuth):
-    """The README's eye, right and up vectors, written out here."""
-    a, z = math.radians(alpha), math.radians(azimuth)
-    eye = np.array([math.cos(a) * math.cos(z), math.cos(a) * math.sin(z), math.sin(a)])
-    right = np.array([-math.sin(z), math.cos(z), 0.0])
-    up = np.array([-math.sin(a) * math.cos(z), -math.sin(a) * math.sin(z), math.cos(a)])
-    return eye, right, up
 
 
 def formula(points, alpha, azimuth, target, distance, zoom, origin):

@@ -115,15 +115,20 @@ def zbuffer(polygons, depths, width, height, factor=4):
         inside = np.all(edge_values(part, facet, points) >= 0, axis=1)
         index, px, py = chunk[facet[inside]], px[inside], py[inside]
         depth = plane[index, 0] * (px + 0.5) + plane[index, 1] * (py + 0.5) + plane[index, 2]
-        flat = py * w + px
-        order = np.lexsort((index, depth, flat))
-        flat, depth, index = flat[order], depth[order], index[order]
-        first = np.r_[True, flat[1:] != flat[:-1]]
-        flat, depth, index = flat[first], depth[first], index[first]
-        better = depth < best[flat]
-        best[flat[better]] = depth[better]
-        winner[flat[better]] = index[better]
+        keep_nearest(py * w + px, depth, index, best, winner)
     return winner.reshape(h, w)
+
+
+def keep_nearest(flat, depth, index, best, winner) -> None:
+    """Record, at each sample ``flat``, the nearest facet ``index`` (``depth``) if nearer than ``best``
+    (equal depths keep the lower index); ``best`` and ``winner`` are updated in place."""
+    order = np.lexsort((index, depth, flat))
+    flat, depth, index = flat[order], depth[order], index[order]
+    first = np.r_[True, flat[1:] != flat[:-1]]
+    flat, depth, index = flat[first], depth[first], index[first]
+    better = depth < best[flat]
+    best[flat[better]] = depth[better]
+    winner[flat[better]] = index[better]
 
 
 def perspective_zbuffer(frame, width, height, factor=4):
@@ -189,14 +194,7 @@ def perspective_zbuffer(frame, width, height, factor=4):
         ray = a[:, None] * right + b[:, None] * up - distance * eye
         n = normals[index]
         t = np.einsum("ij,ij->i", n, anchor[index] - point) / np.einsum("ij,ij->i", n, ray)
-        flat = py * w + px
-        order = np.lexsort((index, t, flat))
-        flat, t, index = flat[order], t[order], index[order]
-        first = np.r_[True, flat[1:] != flat[:-1]]
-        flat, t, index = flat[first], t[first], index[first]
-        better = t < best[flat]
-        best[flat[better]] = t[better]
-        winner[flat[better]] = index[better]
+        keep_nearest(py * w + px, t, index, best, winner)
     return winner.reshape(h, w), rgb, ground
 
 
