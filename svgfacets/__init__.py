@@ -11,8 +11,9 @@ from .figures import Figure, figure
 from .frame import Frame, prepare
 from .render import Stats, render
 from .scene import Animation, Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
-from .shapes import (Box, Lampshade, Mesh, Pyramids, Revolution, Revolve, Sphere, Surface, Torus,
-                     box, lampshade, mesh, pyramids, revolution, revolve, sphere, surface, torus)
+from .shapes import (Bezier, Box, Grid, Lampshade, Mesh, Parametric, Pyramids, Revolution, Revolve, Sphere,
+                     Surface, Torus, bezier, box, grid, lampshade, mesh, parametric, pyramids, revolution, revolve,
+                     sphere, surface, teapot, torus)
 from .validate import SceneError
 
 #: Measuring names kept at the top level, imported from svgfacets.measure on first use.
@@ -28,9 +29,9 @@ def __getattr__(name):
 
 
 __all__ = [
-    "Animation", "Box", "Camera", "Canvas", "Figure", "Frame", "Ground", "Lampshade", "Light", "Mesh",
-    "Pyramids", "Revolution", "Revolve", "Scene", "SceneError", "Sphere", "Stats", "Surface",
-    "Torus", "box", "compare", "figure", "lampshade", "load_scene", "mesh", "prepare", "pyramids",
-    "rasterize", "reference", "render", "revolution", "revolve", "seed_scene", "sphere",
-    "surface", "torus",
+    "Animation", "Bezier", "Box", "Camera", "Canvas", "Figure", "Frame", "Grid", "Ground", "Lampshade",
+    "Light", "Mesh", "Parametric", "Pyramids", "Revolution", "Revolve", "Scene", "SceneError", "Sphere",
+    "Stats", "Surface", "Torus", "bezier", "box", "compare", "figure", "grid", "lampshade", "load_scene",
+    "mesh", "parametric", "prepare", "pyramids", "rasterize", "reference", "render", "revolution",
+    "revolve", "seed_scene", "sphere", "surface", "teapot", "torus",
 ]

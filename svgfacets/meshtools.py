@@ -210,18 +210,40 @@ def merge_vertices(vertices, flat, lengths):
     """Coincident vertices (within ``MERGE`` of the mesh size) merged; faces that
     collapse lose their repeated corners, and faces left with fewer than 3 are dropped.
 
-    Points are snapped to cells of twice the tolerance on eight grids, each
+    Returns ``(vertices, flat, lengths)``; the kept vertices stay in their
+    first order (:func:`coincident` says which vertices merge).
+    """
+    size = float(np.ptp(vertices, axis=0).max()) or 1.0
+    label = coincident(vertices, MERGE * size)
+    n = len(vertices)
+    keep_vertex = label == np.arange(n)
+    rank = np.cumsum(keep_vertex) - 1
+    merged = vertices[keep_vertex]
+    flat = rank[label][flat]
+    following = flat[_next(lengths)]
+    keep = flat != following
+    new_lengths = np.add.reduceat(keep, offsets_of(lengths)) if len(flat) else lengths
+    face_of = np.repeat(np.arange(len(lengths)), lengths)
+    alive = new_lengths >= 3
+    keep &= alive[face_of]
+    return merged, flat[keep], new_lengths[alive]
+
+
+def coincident(vertices: np.ndarray, tolerance: float) -> np.ndarray:
+    """For each of ``vertices (n, 3)``, the least index of the vertices it coincides with.
+
+    Points are snapped to cells of twice ``tolerance`` on eight grids, each
     shifted by half a cell along some of the axes: two points within the
     tolerance along every axis share a cell on at least one of them (the
     gap between two points crosses at most one of a cell edge and its
     half-shifted twin). Points sharing a cell take the least index among
-    them, repeated until nothing changes. Returns ``(vertices, flat,
-    lengths)``; the kept vertices stay in their first order.
+    them, repeated until nothing changes (so chains of near points join).
+    Returns ``label (n,) int64``: ``label[i] == i`` for the vertices kept.
     """
-    low = vertices.min(axis=0)
-    size = float(np.ptp(vertices, axis=0).max()) or 1.0
-    scaled = (vertices - low) / (2 * MERGE * size)
     n = len(vertices)
+    if n == 0:
+        return np.zeros(0, np.int64)
+    scaled = (vertices - vertices.min(axis=0)) / (2 * tolerance)
     grids = []
     for shift in itertools.product((0.0, 0.5), repeat=3):
         grids.append(_rows(np.floor(scaled + shift).astype(np.int64)))
@@ -234,19 +256,8 @@ def merge_vertices(vertices, flat, lengths):
             new = np.minimum(new, least[cell])
         new = new[new]
         if np.array_equal(new, label):
-            break
+            return label
         label = new
-    keep_vertex = label == np.arange(n)
-    rank = np.cumsum(keep_vertex) - 1
-    merged = vertices[keep_vertex]
-    flat = rank[label][flat]
-    following = flat[_next(lengths)]
-    keep = flat != following
-    new_lengths = np.add.reduceat(keep, offsets_of(lengths)) if len(flat) else lengths
-    face_of = np.repeat(np.arange(len(lengths)), lengths)
-    alive = new_lengths >= 3
-    keep &= alive[face_of]
-    return merged, flat[keep], new_lengths[alive]
 
 
 def components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colors, meshfile
+from . import colors, datafile, meshfile
 from .geometry import rotation
 from .shapes import KINDS, Mesh, Shape, Sphere, make
 from .colors import Color
@@ -315,7 +315,9 @@ FILE_KEYS = (*TABLES, "shape", "order", "animation", "pair_budget")
 #: Keys a ``[[shape]]`` entry of a kind may hold beyond its shape's fields,
 #: read by the loader itself (:func:`scene_from_dict`).
 LOADER_KEYS = {"mesh": {"file": Annotated[str, Meaning(
-    "instead of vertices and faces: a .obj .stl .ply .off or .glb file, relative to the scene file's folder")]}}
+    "instead of vertices and faces: a .obj .stl .ply .off or .glb file, relative to the scene file's folder")]},
+               "grid": {"data": Annotated[str, Meaning(
+    "instead of z: a .npy or .csv file of the heights (rows x columns), relative to the scene file's folder")]}}
 
 
 def load_scene(path) -> Scene:
@@ -355,13 +357,30 @@ def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
     return params
 
 
+def _grid_from_file(params: dict, scene_file: str | None, where: str) -> tuple[dict, str]:
+    """A grid entry's ``data`` (relative to the scene file's folder) read into ``z``; and the name as written."""
+    params = dict(params)
+    name = params.pop("data")
+    if not isinstance(name, str) or not name:
+        raise SceneError(f"{where}.data", f"must be the name of a .npy or .csv file, got {name!r}")
+    if "z" in params:
+        raise SceneError(f"{where}.z", "cannot be given with data (the file holds z)")
+    path = Path(name)
+    if not path.is_absolute() and scene_file is not None:
+        path = Path(scene_file).parent / path
+    params["z"] = datafile.read_grid(path, f"{where}.data", shown=name)
+    return params, name
+
+
 def scene_from_dict(data: dict, file: str | None = None) -> Scene:
     """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries).
 
     A ``kind = "mesh"`` entry may name a ``file`` (.obj .stl .ply .off .glb)
     instead of ``vertices`` and ``faces``: relative to the folder of ``file``
     (the scene file), or to the working directory without one; its
-    ``closed`` is ``"auto"`` unless given.
+    ``closed`` is ``"auto"`` unless given. A ``kind = "grid"`` entry may name
+    a ``data`` file (.npy or .csv, relative in the same way) instead of ``z``;
+    a problem with its values is reported at ``data``.
     """
     try:
         unknown_keys(data, FILE_KEYS, "")
@@ -390,11 +409,16 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
             if kind is None:
                 raise SceneError(f"{where}.kind", f"is missing (one of {', '.join(map(repr, KINDS))})")
             choice(kind, f"{where}.kind", tuple(KINDS))
+            source = None
             if kind == "mesh" and "file" in params:
                 params = _mesh_from_file(params, file, where)
+            elif kind == "grid" and "data" in params:
+                params, source = _grid_from_file(params, file, where)
             try:
                 shapes.append(make(kind, params))
             except SceneError as error:
+                if source is not None and (error.key == "z" or error.key.startswith("z[")):
+                    raise SceneError(f"{where}.data", f"{source}: {error.key} {error.message}") from None
                 raise error.within(where) from None
         for key in ("order", "pair_budget"):
             if key in data:

@@ -17,12 +17,12 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colors, meshfile, meshtools
+from . import colors, datafile, grids, meshfile, meshtools, teapot_data
 from .colors import Color, Ramp
 from .expression import as_function, evaluate_finite
-from .geometry import place, rotation
-from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, check_budget, checked,
-                       choice, number, unknown_keys, vector)
+from .geometry import RELATIVE_TOLERANCE, place, rotation
+from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean, check_budget,
+                       checked, choice, number, unknown_keys, vector)
 
 #: A length or size that must be > 0.
 Positive = Annotated[float, Bounds(0, low_open=True)]
@@ -738,8 +738,330 @@ class Revolution(Shape):
         return place(turn(np.column_stack([r, z]), around).reshape(-1, 4, 3), self.center, self.rotate)
 
 
+# --------------------------------------------------------------------------
+# Surfaces from data, parametric surfaces and Bezier patches: vertex grids
+# (svgfacets.grids) whose coinciding border vertices are welded.
+
+#: Rows of numbers in a scene file (``nan`` is a TOML float).
+Rows = tuple[tuple[float, ...], ...]
+NUMBERS = (int, float, np.integer, np.floating)
+
+
+def _is_array(value) -> bool:
+    """A numpy array or a list of numbers or rows, as opposed to a formula or a function."""
+    return isinstance(value, (np.ndarray, list, tuple))
+
+
+def _table(value, key: str) -> np.ndarray:
+    """``(m, n) float``: rows of numbers (NaN kept), from a numpy array or lists of rows."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "iuf":
+            raise SceneError(key, f"must hold numbers, got an array of {value.dtype}")
+        if value.ndim != 2:
+            raise SceneError(key, f"must be a 2D array (rows of numbers), got shape {value.shape}")
+        array = value.astype(np.float64)
+    else:
+        if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
+            raise SceneError(key, f"must be rows of numbers such as [[0, 1], [1, 2]], got {_show(value)}")
+        rows = list(value)
+        for i, row in enumerate(rows):
+            if isinstance(row, (str, bytes, dict)) or not hasattr(row, "__len__"):
+                raise SceneError(f"{key}[{i}]", f"must be a row (a list of numbers), got {_show(row)}")
+            if len(row) != len(rows[0]):
+                raise SceneError(key, f"has ragged rows: row {i} has {len(row)} numbers, row 0 has "
+                                      f"{len(rows[0])} (every row must have as many)")
+            bad = next((j for j, item in enumerate(row)
+                        if isinstance(item, (bool, np.bool_)) or not isinstance(item, NUMBERS)), None)
+            if bad is not None:
+                raise SceneError(f"{key}[{i}][{bad}]", f"must be a number (nan for a missing one), got {_show(row[bad])}")
+        array = np.array(rows, dtype=np.float64).reshape(len(rows), len(rows[0]) if rows else 0)
+    infinite = np.isinf(array)
+    if infinite.any():
+        i, j = np.argwhere(infinite)[0]
+        raise SceneError(f"{key}[{i}][{j}]", f"must be a finite number or nan (a hole), got {array[i, j]}")
+    big = np.abs(np.nan_to_num(array)) > MAX_MAGNITUDE
+    if big.any():
+        i, j = np.argwhere(big)[0]
+        raise SceneError(f"{key}[{i}][{j}]", f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}, "
+                                             f"got {array[i, j]:g}")
+    return array
+
+
+def _axis(value, key: str, along: str, count: int, shape: tuple) -> np.ndarray:
+    """One coordinate of a grid's vertices, ``(m, n) float``, from ``x`` or ``y`` as given.
+
+    ``along`` is ``"columns"`` (x: ``x[j]`` for ``z[i][j]``) or ``"rows"``
+    (y: ``y[i]``); ``count`` is how many of them z has.
+    """
+    if value is None:
+        values = np.arange(count, dtype=np.float64)
+    elif _is_array(value) and len(value) and all(_is_array(row) for row in value):
+        array = _table(value, key)
+        if array.shape != shape:
+            raise SceneError(key, f"is {array.shape[0]} x {array.shape[1]} but z is {shape[0]} x {shape[1]}: "
+                                  "a 2D x or y gives a coordinate per value of z")
+        return array
+    elif isinstance(value, np.ndarray) and value.ndim != 1:
+        raise SceneError(key, f"must be a 1D or 2D array, got shape {value.shape}")
+    else:
+        if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
+            raise SceneError(key, f"must be a list of numbers, [min, max], or rows of numbers, got {_show(value)}")
+        values = np.array([number(v, f"{key}[{i}]") for i, v in enumerate(value)], dtype=np.float64)
+        if len(values) == 2 and count != 2:
+            values = np.linspace(values[0], values[1], count)      # [min, max], spread evenly
+        elif len(values) != count:
+            raise SceneError(key, f"has {len(values)} values but z has {count} {along}: give one per "
+                                  f"{along[:-1]} (z[i][j] lies at x[j], y[i]), [min, max], or a 2D array of z's shape")
+    return np.broadcast_to(values[None, :] if along == "columns" else values[:, None], shape)
+
+
+def _welded(points: np.ndarray) -> np.ndarray:
+    """``points (p, m, n, 3)`` with coinciding border vertices welded, within
+    the relative tolerance (:data:`svgfacets.geometry.RELATIVE_TOLERANCE`) of their span."""
+    finite = points[np.all(np.isfinite(points), axis=-1)]
+    span = float(np.ptp(finite, axis=0).max()) if len(finite) else 0.0
+    return grids.weld(points, RELATIVE_TOLERANCE * (span or 1.0))
+
+
+def _grid_corners(shape, points: np.ndarray) -> np.ndarray:
+    corners, complete = grids.quads(points)
+    return place(corners[complete], shape.center, shape.rotate)
+
+
+def _extent(points: np.ndarray) -> float:
+    finite = points[np.all(np.isfinite(points), axis=-1)]
+    return float(np.abs(finite).max()) or 1.0
+
+
+@dataclass(frozen=True)
+class Grid(Shape):
+    """A surface from data: heights ``z`` on a grid, two-sided; ``z[i][j]`` lies at ``(x[j], y[i])``.
+
+    The convention of ``numpy.meshgrid(x, y)`` (its default indexing) and of
+    matplotlib's ``plot_surface(X, Y, Z)``: rows of ``z`` follow ``y``, its
+    columns follow ``x``. ``x`` and ``y`` are each 1D (one value per column,
+    or per row, of ``z``; or ``[min, max]``, spread evenly; left out, the
+    column or row numbers 0, 1, 2, ...) or 2D of ``z``'s shape (any grid of
+    points, as ``plot_surface`` takes). A NaN in ``z`` (or in a 2D ``x`` or
+    ``y``) is a missing vertex: the cells that touch it are left out, a hole.
+    Border vertices that coincide (a grid that wraps around) are welded.
+    """
+
+    z: Annotated[Rows, Meaning("rows of heights: z[i][j] lies at (x[j], y[i]); nan leaves a hole")] | np.ndarray | None = None
+    x: (Annotated[tuple[float, ...], Meaning("one x per column of z, or [min, max] spread evenly")]
+        | Annotated[Rows, Meaning("an x per value of z")] | np.ndarray | None) = None
+    y: (Annotated[tuple[float, ...], Meaning("one y per row of z, or [min, max] spread evenly")]
+        | Annotated[Rows, Meaning("a y per value of z")] | np.ndarray | None) = None
+
+    closed = False
+    convex = False
+
+    def __post_init__(self):
+        self._check_common()
+        if self.z is None or (_is_array(self.z) and len(self.z) == 0):
+            raise SceneError("z", 'is missing: give z = [[...], ...] rows of heights (or data = "file.npy" or "file.csv")')
+        heights = _table(self.z, "z")
+        rows, columns = heights.shape
+        if rows < 2 or columns < 2:
+            raise SceneError("z", f"must have at least 2 rows of 2 numbers (one cell), got {rows} x {columns}")
+        check_budget("z", (rows - 1) * (columns - 1))
+        xs = _axis(self.x, "x", "columns", columns, heights.shape)
+        ys = _axis(self.y, "y", "rows", rows, heights.shape)
+        # u along x (columns), v along y (rows): cell normals follow dP/dx x dP/dy, upwards.
+        points = np.stack([xs, ys, heights], axis=-1).transpose(1, 0, 2)[None]
+        missing = ~np.all(np.isfinite(points), axis=-1)
+        points[missing] = np.nan
+        cells = grids.complete_cells(points)
+        if cells == 0:
+            raise SceneError("z", "has no cell whose four corners are numbers (each touches a nan), so nothing is "
+                                  "left to draw")
+        self._set("z", tuple(map(tuple, heights.tolist())))
+        for name, value in (("x", self.x), ("y", self.y)):
+            if isinstance(value, np.ndarray) or (_is_array(value) and len(value) and _is_array(value[0])):
+                array = np.asarray(value, dtype=np.float64)
+                self._set(name, tuple(map(tuple, array.tolist())) if array.ndim == 2 else tuple(array.tolist()))
+            elif value is not None:
+                self._set(name, tuple(float(v) for v in value))
+        self._set("_points", _welded(points))
+        self._set("_cells", cells)
+
+    def facet_count(self) -> int:
+        return self._cells
+
+    def extent(self) -> float:
+        return _extent(self._points)
+
+    def corners(self) -> np.ndarray:
+        return _grid_corners(self, self._points)
+
+
+#: ``[start, end]`` of a parameter: numbers, or formulas of the params such as ``"2*pi"``.
+Span = tuple[float | Formula, float | Formula]
+
+
+def _span(value, key: str, params: dict) -> tuple[float, float]:
+    """``[start, end]`` with end > start; each a number or a formula of the params only."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise SceneError(key, f"must be [start, end]: two numbers or formulas such as \"2*pi\", got {_show(value)}")
+    ends = []
+    for i, item in enumerate(value):
+        where = f"{key}[{i}]"
+        if isinstance(item, str):
+            item = float(evaluate_finite(as_function(item, (), params, where), where))
+        ends.append(number(item, where))
+    if not ends[1] > ends[0]:
+        raise SceneError(key, f"must be [start, end] with end > start, got [{ends[0]:g}, {ends[1]:g}]")
+    return tuple(ends)
+
+
+@dataclass(frozen=True)
+class Parametric(Shape):
+    """A parametric surface ``(x(u, v), y(u, v), z(u, v))`` over ``u`` and ``v`` ranges, two-sided.
+
+    ``x``, ``y`` and ``z`` are formulas of ``u``, ``v`` and the ``params``
+    (scene files: whitelisted strings, never Python's eval), or vectorised
+    callables ``f(u, v, **params)`` in the API. ``u = [start, end]`` and
+    ``v = [start, end]`` (numbers, or formulas of the params such as
+    ``"2*pi"``) are cut into ``resolution = [nu, nv]`` cells, ends included.
+    Where the parameter wraps (a torus at ``u = 0`` and ``2 pi``, a Moebius
+    strip, whose ends meet reversed) or a row collapses to a point (a pole),
+    the border vertices that coincide are welded, so the mesh has no crack;
+    cells that collapse become triangles or are dropped (zero area).
+    The default is a torus.
+    """
+
+    x: Formula | Callable = "(1 + 0.4*cos(v)) * cos(u)"
+    y: Formula | Callable = "(1 + 0.4*cos(v)) * sin(u)"
+    z: Formula | Callable = "0.4*sin(v)"
+    u: Span = (0.0, "2*pi")
+    v: Span = (0.0, "2*pi")
+    resolution: Annotated[tuple[int, int], Bounds(1)] = (48, 24)
+    params: dict[str, float] | None = None
+
+    closed = False
+    convex = False
+    auto_unlit = "ambient"      # a closed or folded surface, like a mesh: no holes cut into its silhouette
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("params", _params(self.params or {}))
+        for name in ("x", "y", "z"):
+            if _is_array(getattr(self, name)):
+                raise SceneError(name, "must be a formula of u and v or a function f(u, v); for arrays of points "
+                                       "use svgfacets.grid(x=X, y=Y, z=Z) (or parametric() with three arrays)")
+        spans = [_span(getattr(self, name), name, self.params) for name in ("u", "v")]
+        self._set("resolution", checked(self, "resolution"))
+        check_budget("resolution", self.facet_count())
+        functions = [as_function(getattr(self, name), ("u", "v"), self.params, name) for name in ("x", "y", "z")]
+        nu, nv = self.resolution
+        u, v = np.meshgrid(np.linspace(*spans[0], nu + 1), np.linspace(*spans[1], nv + 1), indexing="ij")
+        points = np.stack([evaluate_finite(f, name, u=u, v=v) for f, name in zip(functions, "xyz")], axis=-1)
+        self._set("_points", _welded(points[None]))
+
+    def facet_count(self) -> int:
+        return self.resolution[0] * self.resolution[1]
+
+    def extent(self) -> float:
+        return _extent(self._points)
+
+    def corners(self) -> np.ndarray:
+        return _grid_corners(self, self._points)
+
+
+#: Bezier models shipped with the package (``model = "teapot"``).
+MODELS = ("teapot",)
+
+
+def _control_points(patches, vertices) -> np.ndarray:
+    """``(p, 4, 4, 3) float``: 16 points per patch, or 16 indices into ``vertices``."""
+    if vertices is not None:
+        try:
+            points = np.asarray(vertices, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise SceneError("vertices", "must be a list of [x, y, z] points") from None
+        if points.ndim != 2 or points.shape[1] != 3 or not len(points):
+            raise SceneError("vertices", "must be a list of [x, y, z] points")
+        if not np.all(np.isfinite(points)) or np.abs(points).max() > MAX_MAGNITUDE:
+            raise SceneError("vertices", f"must be finite numbers between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}")
+    if patches is None or isinstance(patches, (str, bytes, dict)) or not hasattr(patches, "__len__") or not len(patches):
+        raise SceneError("patches", "must be a list of patches: each 16 [x, y, z] control points, or 16 indices "
+                                    "into vertices (rows of 4 along u)")
+    if isinstance(patches, np.ndarray):
+        if vertices is None and patches.ndim == 4:          # (p, 4, 4, 3)
+            patches = patches.reshape(len(patches), 16, -1)
+        patches = patches.tolist()
+    control = []
+    for k, patch in enumerate(patches):
+        where = f"patches[{k}]"
+        if isinstance(patch, (str, bytes, dict)) or not hasattr(patch, "__len__") or len(patch) != 16:
+            what = "vertex indices" if vertices is not None else "[x, y, z] control points"
+            got = f"{len(patch)} items" if hasattr(patch, "__len__") and not isinstance(patch, (str, dict)) else _show(patch)
+            raise SceneError(where, f"must be 16 {what} (rows of 4 along u), got {got}")
+        if vertices is None:
+            control.append([vector(p, f"{where}[{i}]", 3) for i, p in enumerate(patch)])
+        else:
+            control.append(points[[number(i, f"{where}[{j}]", integer=True, low=0, high=len(points) - 1)
+                                   for j, i in enumerate(patch)]])
+    return np.asarray(control, dtype=np.float64).reshape(-1, 4, 4, 3)
+
+
+@dataclass(frozen=True)
+class Bezier(Shape):
+    """Bicubic Bezier patches, two-sided, each cut into ``resolution = [nu, nv]`` cells.
+
+    ``patches``: each 16 ``[x, y, z]`` control points, or, with
+    ``vertices``, 16 indices into them (counted from 0), in rows of 4 along
+    ``u``: point ``4 i + j`` is ``P[i][j]`` of
+    ``S(u, v) = sum B_i(u) B_j(v) P[i][j]``. ``model = "teapot"`` takes the
+    Utah teapot's 32 patches (:mod:`svgfacets.teapot_data`) instead. Patch edges
+    and degenerate corners that coincide are welded; collapsed cells become
+    triangles or are dropped.
+    """
+
+    patches: (Annotated[tuple[tuple[Vec3, ...], ...], Meaning("patches of 16 [x, y, z] control points")]
+              | Annotated[tuple[tuple[int, ...], ...], Meaning("patches of 16 indices into vertices, from 0")]
+              | np.ndarray | None) = None
+    vertices: tuple[Vec3, ...] | np.ndarray | None = None
+    model: Literal[MODELS] | None = None
+    resolution: Annotated[tuple[int, int], Bounds(1)] = (8, 8)
+
+    closed = False
+    convex = False
+    auto_unlit = "ambient"
+
+    def __post_init__(self):
+        self._check_common()
+        self._set("resolution", checked(self, "resolution"))
+        if self.model is not None:
+            choice(self.model, "model", MODELS)
+            for name in ("patches", "vertices"):
+                value = getattr(self, name)
+                if value is not None and not (_is_array(value) and len(value) == 0):
+                    raise SceneError(name, "cannot be given with model (the model holds the patches)")
+            control = teapot_data.VERTICES[teapot_data.PATCHES].reshape(-1, 4, 4, 3)
+        else:
+            control = _control_points(self.patches, self.vertices)
+            self._set("patches", tuple(tuple(map(tuple, p)) for p in control.reshape(-1, 16, 3).tolist())
+                      if self.vertices is None else tuple(tuple(int(i) for i in p) for p in self.patches))
+            if self.vertices is not None:
+                self._set("vertices", tuple(map(tuple, np.asarray(self.vertices, dtype=np.float64).tolist())))
+        self._set("_control", control)
+        check_budget("resolution", self.facet_count())
+        self._set("_points", _welded(grids.bezier_points(control, self.resolution)))
+
+    def facet_count(self) -> int:
+        return len(self._control) * self.resolution[0] * self.resolution[1]
+
+    def extent(self) -> float:
+        return _extent(self._points)
+
+    def corners(self) -> np.ndarray:
+        return _grid_corners(self, self._points)
+
+
 KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,
-         "revolution": Revolution, "revolve": Revolve, "lampshade": Lampshade, "pyramids": Pyramids}
+         "revolution": Revolution, "revolve": Revolve, "lampshade": Lampshade, "pyramids": Pyramids,
+         "grid": Grid, "parametric": Parametric, "bezier": Bezier}
 
 
 def sphere(**params) -> Sphere:
@@ -752,9 +1074,47 @@ def torus(**params) -> Torus:
     return Torus(**params)
 
 
-def surface(**params) -> Surface:
-    """A height field z = f(x, y); see :class:`Surface`."""
+def surface(**params) -> Surface | Grid:
+    """A height field: ``z = f(x, y)`` from a formula or a function (:class:`Surface`),
+    or heights from data, ``z`` an array or ``data`` a file (:class:`Grid`, as :func:`grid`)."""
+    if "data" in params or _is_array(params.get("z")):
+        return grid(**params)
     return Surface(**params)
+
+
+def grid(data=None, **params) -> Grid:
+    """A surface from data; see :class:`Grid`. ``data``: a ``.npy`` or ``.csv``
+    file of ``z`` (:func:`svgfacets.datafile.read_grid`) instead of ``z``."""
+    for name in ("resolution", "params"):
+        if name in params:
+            raise SceneError(name, "is for a formula z; heights from data have their own cells")
+    if data is not None:
+        if "z" in params:
+            raise SceneError("z", "cannot be given with data (the file holds z)")
+        params["z"] = datafile.read_grid(data, "data")
+    unknown_keys(params, [f.name for f in fields(Grid)], "")
+    return Grid(**params)
+
+
+def parametric(**params) -> Parametric | Grid:
+    """A parametric surface; see :class:`Parametric`. With ``x``, ``y`` and
+    ``z`` all arrays (the vertex grid itself, ``(m, n)`` each), a :class:`Grid` of those points."""
+    if all(_is_array(params.get(name)) for name in "xyz"):
+        for name in ("u", "v", "resolution", "params"):
+            if name in params:
+                raise SceneError(name, "is for formulas or functions; arrays of points are the grid itself")
+        return Grid(**params)
+    return Parametric(**params)
+
+
+def bezier(**params) -> Bezier:
+    """Bicubic Bezier patches; see :class:`Bezier`."""
+    return Bezier(**params)
+
+
+def teapot(**params) -> Bezier:
+    """The Utah teapot: ``Bezier(model="teapot", resolution=(8, 8), ...)``."""
+    return Bezier(model="teapot", **params)
 
 
 def revolution(**params) -> Revolution:

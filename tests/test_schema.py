@@ -142,6 +142,11 @@ def bounded_keys(schema):
                         yield table, kind, key, index, value.get("default"), number["type"], limits
 
 
+#: What a shape of these kinds needs beyond its defaults.
+REQUIRED = {"mesh": {"vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "faces": [[0, 1, 2]]},
+            "grid": {"z": [[0, 1], [1, 2]]}, "bezier": {"model": "teapot"}}
+
+
 def file_with(table, kind, key, index, default, value):
     if index is not None:
         value = [value if i == index else v for i, v in enumerate(default)]
@@ -175,8 +180,8 @@ def test_every_range_in_the_schema_is_the_loaders(validator):
                 inside.append(limits["maximum"])
         for value in inside:
             data = file_with(table, kind, key, index, default, value)
-            if kind == "mesh":
-                data["shape"][0].update(vertices=[[0, 0, 0], [1, 0, 0], [0, 1, 0]], faces=[[0, 1, 2]])
+            if table == "shape":
+                data["shape"][0].update(REQUIRED.get(kind, {}))
             assert validator.is_valid(data), data
             scene.scene_from_dict(data)                        # accepted by both
         for value in outside:

@@ -1,0 +1,123 @@
+"""Vertex grids to facets: welded borders, the quads of complete cells, Bezier patches.
+
+A grid is ``points (p, m, n, 3) float``: ``p`` grids of ``m x n`` vertices
+(a parametric surface's ``u`` along the first axis and ``v`` along the
+second; one Bezier patch per grid). Cell ``[i, j]`` is the quad
+``P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1)``, whose Newell normal
+follows ``dP/du x dP/dv``. A vertex with a NaN coordinate is missing: the
+cells that touch it are left out (a hole).
+
+Seams and poles lie on the borders of the parameter rectangle: a torus's
+row ``u = 0`` is its row ``u = 2 pi``, a Moebius strip's is the same row
+reversed, a sphere's first column is one point, two Bezier patches share
+an edge. :func:`weld` finds the border vertices that coincide within a
+tolerance and makes them equal bit for bit, so that facets meeting there
+share their corners exactly (no crack, and the drawing's shared-edge
+rules apply); a cell whose corners collapse is then a triangle (a
+repeated corner) or of zero area, which :func:`svgfacets.facets.tessellate`
+drops.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .meshtools import coincident
+
+
+def border_mask(m: int, n: int) -> np.ndarray:
+    """``(m, n) bool``: the first and last rows and columns."""
+    mask = np.zeros((m, n), bool)
+    mask[[0, -1], :] = True
+    mask[:, [0, -1]] = True
+    return mask
+
+
+def weld(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """The grids with coinciding border vertices made identical.
+
+    Parameters
+    ----------
+    points : (p, m, n, 3) float
+        Vertex grids; NaN marks a missing vertex (never welded).
+    tolerance : float
+        Border vertices within it of each other (along every axis, chains
+        included: :func:`svgfacets.meshtools.coincident`) take the
+        coordinates of the first of them in C order.
+
+    Returns
+    -------
+    (p, m, n, 3) float
+        A new array; interior vertices are unchanged.
+    """
+    points = np.array(points, dtype=np.float64)
+    mask = border_mask(*points.shape[1:3])
+    border = points[:, mask].reshape(-1, 3)
+    finite = np.flatnonzero(np.all(np.isfinite(border), axis=1))
+    if len(finite) and tolerance > 0:
+        label = coincident(border[finite], tolerance)
+        border[finite] = border[finite][label]
+        points[:, mask] = border.reshape(len(points), -1, 3)
+    return points
+
+
+def quads(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every cell of the grids as a quad, and which cells are complete.
+
+    Parameters
+    ----------
+    points : (p, m, n, 3) float
+
+    Returns
+    -------
+    corners : (p * (m - 1) * (n - 1), 4, 3) float
+        Cell ``[g, i, j]`` at ``(g * (m - 1) + i) * (n - 1) + j``, corners
+        ``P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1)``.
+    complete : (p * (m - 1) * (n - 1),) bool
+        The cells whose four corners are all numbers.
+    """
+    p, m, n, _ = points.shape
+    corners = np.empty((p, m - 1, n - 1, 4, 3))
+    corners[..., 0, :], corners[..., 1, :] = points[:, :-1, :-1], points[:, 1:, :-1]
+    corners[..., 2, :], corners[..., 3, :] = points[:, 1:, 1:], points[:, :-1, 1:]
+    corners = corners.reshape(-1, 4, 3)
+    return corners, np.all(np.isfinite(corners), axis=(1, 2))
+
+
+def complete_cells(points: np.ndarray) -> int:
+    """How many cells of ``points (p, m, n, 3)`` have four corners that are numbers."""
+    present = np.all(np.isfinite(points), axis=-1)
+    return int(np.count_nonzero(present[:, :-1, :-1] & present[:, 1:, :-1] & present[:, 1:, 1:] & present[:, :-1, 1:]))
+
+
+def bernstein(t: np.ndarray) -> np.ndarray:
+    """The cubic Bernstein polynomials at ``t (k,)``: ``(k, 4)``, rows summing to 1.
+
+    ``B0 = (1 - t)^3, B1 = 3 t (1 - t)^2, B2 = 3 t^2 (1 - t), B3 = t^3``.
+    """
+    t = np.asarray(t, dtype=np.float64)[:, None]
+    s = 1.0 - t
+    return np.hstack([s ** 3, 3 * t * s * s, 3 * t * t * s, t ** 3])
+
+
+def bezier_points(control: np.ndarray, resolution: tuple[int, int]) -> np.ndarray:
+    """Bicubic patches evaluated on a grid, with whole-array Bernstein matrices.
+
+    Parameters
+    ----------
+    control : (p, 4, 4, 3) float
+        Control points ``P[i][j]``; the surface is
+        ``S(u, v) = sum_ij B_i(u) B_j(v) P[i][j]`` for ``u, v`` in [0, 1].
+    resolution : (nu, nv)
+        Cells per patch along ``u`` and ``v``.
+
+    Returns
+    -------
+    (p, nu + 1, nv + 1, 3) float
+        ``S`` at ``u = a / nu``, ``v = b / nv``; the corners of each grid
+        are its corner control points.
+    """
+    nu, nv = resolution
+    along_u = bernstein(np.linspace(0.0, 1.0, nu + 1))
+    along_v = bernstein(np.linspace(0.0, 1.0, nv + 1))
+    return np.einsum("ai,pijd,bj->pabd", along_u, np.asarray(control, dtype=np.float64), along_v, optimize=True)
