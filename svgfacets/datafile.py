@@ -65,8 +65,10 @@ def read_grid(path, key: str = "data", shown: str | None = None) -> np.ndarray:
 def _reason(message: str, suffix: str) -> str:
     """numpy's reason, its csv rows counted from 1 as its columns are."""
     if suffix == ".npy":
-        if "pickle" in message:
+        if "Object arrays" in message:
             return "holds Python objects, which are not read (they would need pickle)"
+        if "pickle" in message:          # no .npy header: numpy takes it for a pickle, which is never read
+            return "not a .npy file (no .npy header; a pickle is never read)"
         return f"not a .npy file numpy can read ({message})"
     message = message.replace("; use `usecols` to select a subset and avoid this error", "").rstrip(".")
     if "could not convert" in message:        # numpy counts these rows from 0, ragged rows from 1

@@ -664,6 +664,9 @@ class Surface(Shape):
         self._set("resolution", checked(self, "resolution"))
         self._set("params", _params(self.params or {}))
         check_budget("resolution", self.facet_count())
+        if _is_array(self.z):
+            raise SceneError("z", 'must be a formula of x and y or a function; heights from data are kind = "grid" '
+                                  '(svgfacets.grid, or svgfacets.surface with an array z)')
         _function(self.z, ("x", "y"), self.params, "z")      # refuse a bad expression now
 
     def facet_count(self) -> int:
