@@ -15,7 +15,10 @@ tolerance and makes them equal bit for bit, so that facets meeting there
 share their corners exactly (no crack, and the drawing's shared-edge
 rules apply); a cell whose corners collapse is then a triangle (a
 repeated corner) or of zero area, which :func:`svgfacets.facets.tessellate`
-drops.
+drops. :func:`cells` gives the complete cells as faces on the grids'
+vertices, for :func:`svgfacets.meshtools.pieces` to keep the planar convex
+ones and cut the others (most cells of a curved surface are not planar)
+into two triangles.
 """
 
 from __future__ import annotations
@@ -82,6 +85,21 @@ def quads(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     corners[..., 2, :], corners[..., 3, :] = points[:, 1:, 1:], points[:, :-1, 1:]
     corners = corners.reshape(-1, 4, 3)
     return corners, np.all(np.isfinite(corners), axis=(1, 2))
+
+
+def cells(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The complete cells of the grids as faces on their vertices.
+
+    Returns ``vertices (p * m * n, 3)`` (the grids' points in C order) and
+    ``faces (c, 4) int``, the corners of each complete cell in the order of
+    :func:`quads`, cells in that order too.
+    """
+    p, m, n, _ = points.shape
+    number = np.arange(p * m * n).reshape(p, m, n)
+    faces = np.stack([number[:, :-1, :-1], number[:, 1:, :-1], number[:, 1:, 1:], number[:, :-1, 1:]],
+                     axis=-1).reshape(-1, 4)
+    _, complete = quads(points)
+    return points.reshape(-1, 3), faces[complete]
 
 
 def complete_cells(points: np.ndarray) -> int:

@@ -826,9 +826,29 @@ def _welded(points: np.ndarray) -> np.ndarray:
     return grids.weld(points, RELATIVE_TOLERANCE * (span or 1.0))
 
 
-def _grid_corners(shape, points: np.ndarray) -> np.ndarray:
-    corners, complete = grids.quads(points)
-    return place(corners[complete], shape.center, shape.rotate)
+def _grid_pieces(shape, points: np.ndarray, key: str) -> None:
+    """Welded ``points (p, m, n, 3)`` into the shape's facets: its complete cells,
+    each kept when planar and convex, else cut into two triangles (as a mesh's faces are)."""
+    points = _welded(points)
+    vertices, faces = grids.cells(points)
+    check_budget(key, len(faces))
+    # A cell collapsed at a pole or at a degenerate patch corner is a triangle (the first of its
+    # coinciding corners kept, in order) or nothing (fewer than 3 distinct corners).
+    corners = vertices[faces]
+    same = np.all(corners[:, :, None] == corners[:, None, :], axis=-1)
+    first = np.stack([~same[:, i, :i].any(axis=1) for i in range(4)], axis=1)
+    lengths = first.sum(axis=1)
+    alive = lengths >= 3
+    pieces, split = meshtools.pieces(vertices, faces[alive][first[alive]], lengths[alive])
+    check_budget(key, len(pieces))
+    shape._set("_points", points)
+    shape._set("_vertices", vertices)
+    shape._set("_pieces", pieces)
+    shape._set("split_cells", split)
+
+
+def _grid_corners(shape) -> np.ndarray:
+    return place(shape._vertices[shape._pieces], shape.center, shape.rotate)
 
 
 def _extent(points: np.ndarray) -> float:
@@ -885,17 +905,16 @@ class Grid(Shape):
                 self._set(name, tuple(map(tuple, array.tolist())) if array.ndim == 2 else tuple(array.tolist()))
             elif value is not None:
                 self._set(name, tuple(float(v) for v in value))
-        self._set("_points", _welded(points))
-        self._set("_cells", cells)
+        _grid_pieces(self, points, "z")
 
     def facet_count(self) -> int:
-        return self._cells
+        return len(self._pieces)
 
     def extent(self) -> float:
         return _extent(self._points)
 
     def corners(self) -> np.ndarray:
-        return _grid_corners(self, self._points)
+        return _grid_corners(self)
 
 
 #: ``[start, end]`` of a parameter: numbers, or formulas of the params such as ``"2*pi"``.
@@ -954,21 +973,21 @@ class Parametric(Shape):
                                        "use svgfacets.grid(x=X, y=Y, z=Z) (or parametric() with three arrays)")
         spans = [_span(getattr(self, name), name, self.params) for name in ("u", "v")]
         self._set("resolution", checked(self, "resolution"))
-        check_budget("resolution", self.facet_count())
+        check_budget("resolution", self.resolution[0] * self.resolution[1])
         functions = [as_function(getattr(self, name), ("u", "v"), self.params, name) for name in ("x", "y", "z")]
         nu, nv = self.resolution
         u, v = np.meshgrid(np.linspace(*spans[0], nu + 1), np.linspace(*spans[1], nv + 1), indexing="ij")
         points = np.stack([evaluate_finite(f, name, u=u, v=v) for f, name in zip(functions, "xyz")], axis=-1)
-        self._set("_points", _welded(points[None]))
+        _grid_pieces(self, points[None], "resolution")
 
     def facet_count(self) -> int:
-        return self.resolution[0] * self.resolution[1]
+        return len(self._pieces)
 
     def extent(self) -> float:
         return _extent(self._points)
 
     def corners(self) -> np.ndarray:
-        return _grid_corners(self, self._points)
+        return _grid_corners(self)
 
 
 #: Bezier models shipped with the package (``model = "teapot"``).
@@ -1049,17 +1068,17 @@ class Bezier(Shape):
             if self.vertices is not None:
                 self._set("vertices", tuple(map(tuple, np.asarray(self.vertices, dtype=np.float64).tolist())))
         self._set("_control", control)
-        check_budget("resolution", self.facet_count())
-        self._set("_points", _welded(grids.bezier_points(control, self.resolution)))
+        check_budget("resolution", len(control) * self.resolution[0] * self.resolution[1])
+        _grid_pieces(self, grids.bezier_points(control, self.resolution), "resolution")
 
     def facet_count(self) -> int:
-        return len(self._control) * self.resolution[0] * self.resolution[1]
+        return len(self._pieces)
 
     def extent(self) -> float:
         return _extent(self._points)
 
     def corners(self) -> np.ndarray:
-        return _grid_corners(self, self._points)
+        return _grid_corners(self)
 
 
 KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,

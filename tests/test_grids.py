@@ -44,7 +44,7 @@ def test_data_surface_vertices_are_the_given_arrays_with_the_meshgrid_convention
     y = np.array([10.0, 11.0, 13.0])                   # 3 rows
     z = np.arange(15, dtype=float).reshape(3, 5) ** 1.5
     shape = sf.surface(z=z, x=x, y=y)
-    assert isinstance(shape, sf.Grid) and shape.facet_count() == 2 * 4
+    assert isinstance(shape, sf.Grid) and shape.facet_count() == 2 * 4 + shape.split_cells
     corners = shape.corners()
     X, Y = np.meshgrid(x, y)                           # numpy's default: X[i, j] = x[j], Y[i, j] = y[i]
     expected = {(X[i, j], Y[i, j], z[i, j]) for i in range(3) for j in range(5)}
@@ -227,7 +227,7 @@ def test_a_planar_and_a_bilinear_patch_are_reproduced():
     shape = sf.bezier(patches=[saddle.reshape(16, 3).tolist()], resolution=(5, 5))
     corners = shape.corners().reshape(-1, 3)
     np.testing.assert_allclose(corners[:, 2], corners[:, 0] * corners[:, 1], atol=1e-15)
-    assert shape.facet_count() == 25
+    assert shape.facet_count() == 2 * 25        # no cell of z = x y is planar: each is cut in two
 
 
 def test_patch_corners_are_the_corner_control_points():
@@ -243,12 +243,14 @@ def test_the_teapot_data_and_its_degenerate_patches():
     indexed = sf.bezier(vertices=teapot_data.VERTICES, patches=teapot_data.PATCHES, resolution=(4, 4))
     np.testing.assert_array_equal(teapot.corners(), indexed.corners())
     corners = teapot.corners()
-    assert len(corners) == 32 * 16
-    repeated = np.array([len({tuple(p) for p in quad}) for quad in corners])
-    # The lid's 4 top patches and the bottom's 4 start from one point: their first row of cells are triangles.
-    assert np.count_nonzero(repeated == 3) == 8 * 4 and np.count_nonzero(repeated < 3) == 0
-    top = corners[repeated == 3][:, 0]
-    assert {tuple(p) for p in top} >= {(0.0, 0.0, 3.15), (0.0, 0.0, 0.0)}
+    assert len(corners) == 32 * 16 + teapot.split_cells
+    distinct = np.array([len({tuple(p) for p in quad}) for quad in corners])
+    assert distinct.min() == 3                          # no facet collapsed below a triangle
+    # The lid's 4 top patches and the bottom's 4 start from one point, the knob's top and the bottom's
+    # centre: the facets there are triangles meeting at that point, as many as cells around it.
+    for apex in ((0.0, 0.0, 3.15), (0.0, 0.0, 0.0)):
+        fan = [quad for quad in corners if any(tuple(p) == apex for p in quad)]
+        assert len(fan) == 4 * 4 and all(len({tuple(p) for p in quad}) == 3 for quad in fan)
 
 
 def test_the_teapot_matches_the_zbuffer():
