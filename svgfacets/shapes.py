@@ -839,7 +839,10 @@ def _grid_pieces(shape, points: np.ndarray, key: str) -> None:
     first = np.stack([~same[:, i, :i].any(axis=1) for i in range(4)], axis=1)
     lengths = first.sum(axis=1)
     alive = lengths >= 3
-    pieces, split = meshtools.pieces(vertices, faces[alive][first[alive]], lengths[alive])
+    if alive.any():
+        pieces, split = meshtools.pieces(vertices, faces[alive][first[alive]], lengths[alive])
+    else:                                   # every cell collapsed (u = [0, 2 pi] in one step, say): nothing to draw
+        pieces, split = np.zeros((0, 4), np.int64), 0
     check_budget(key, len(pieces))
     shape._set("_points", points)
     shape._set("_vertices", vertices)
