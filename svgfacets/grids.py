@@ -16,16 +16,15 @@ share their corners exactly (no crack, and the drawing's shared-edge
 rules apply); a cell whose corners collapse is then a triangle (a
 repeated corner) or of zero area, which :func:`svgfacets.facets.tessellate`
 drops. :func:`cells` gives the complete cells as faces on the grids'
-vertices, for :func:`svgfacets.meshtools.pieces` to keep the planar convex
-ones and cut the others (most cells of a curved surface are not planar)
-into two triangles.
+vertices, and :func:`pieces` keeps the planar convex ones and cuts the
+others (most cells of a curved surface are not planar) into two triangles.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .meshtools import coincident
+from .meshtools import coincident, planar_convex
 
 
 def border_mask(m: int, n: int) -> np.ndarray:
@@ -100,6 +99,55 @@ def cells(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                      axis=-1).reshape(-1, 4)
     _, complete = quads(points)
     return points.reshape(-1, 3), faces[complete]
+
+
+def pieces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
+    """Facets of cells: ``(P, 4)`` vertex indices (a triangle repeats its last), and how many cells were cut.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float
+    faces : (c, 4) int
+        Cells, corners in order; coinciding corners (a welded pole) allowed.
+
+    A cell of 4 distinct corners that is planar and convex
+    (:func:`svgfacets.meshtools.planar_convex`, the rule for a mesh's
+    faces) stays whole; any other is cut into two triangles along the
+    diagonal whose triangles' normals agree best (for a planar cell that is
+    not convex, the diagonal inside it). A cell with 3 distinct corners is
+    a triangle, the first of the coinciding corners kept; with fewer, it
+    is left out. Cells keep their order, a cut cell's two triangles in a row.
+    """
+    corners = vertices[faces]
+    same = np.all(corners[:, :, None] == corners[:, None, :], axis=-1)
+    first = np.stack([~same[:, i, :i].any(axis=1) for i in range(4)], axis=1)
+    distinct = first.sum(axis=1)
+    whole = distinct == 4
+    whole[whole] = planar_convex(corners[whole])
+    cut = (distinct == 4) & ~whole
+    triangle = distinct == 3
+    # A triangle: its distinct corners in order, the last repeated.
+    order = np.argsort(~first, axis=1, kind="stable")
+    kept = np.take_along_axis(faces, order, axis=1)[:, [0, 1, 2, 2]]
+    # Two triangles along 0-2 or along 1-3: the one whose halves bend least.
+    c = corners[cut]
+    a = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 0])
+    b = np.cross(c[:, 1] - c[:, 0], c[:, 3] - c[:, 0]), np.cross(c[:, 2] - c[:, 1], c[:, 3] - c[:, 1])
+    agree_a = np.einsum("ij,ij->i", *a) / np.maximum(np.linalg.norm(a[0], axis=1) * np.linalg.norm(a[1], axis=1), 1e-300)
+    agree_b = np.einsum("ij,ij->i", *b) / np.maximum(np.linalg.norm(b[0], axis=1) * np.linalg.norm(b[1], axis=1), 1e-300)
+    f = faces[cut]
+    along_a = np.stack([f[:, [0, 1, 2, 2]], f[:, [0, 2, 3, 3]]], axis=1)
+    along_b = np.stack([f[:, [0, 1, 3, 3]], f[:, [1, 2, 3, 3]]], axis=1)
+    halves = np.where((agree_a >= agree_b)[:, None, None], along_a, along_b)
+    # Every cell's pieces at its place: 1 for a whole cell or a triangle, 2 for a cut one, 0 if it collapsed.
+    count = np.where(cut, 2, np.where(whole | triangle, 1, 0))
+    out = np.empty((int(count.sum()), 4), np.int64)
+    start = np.cumsum(count) - count
+    out[start[whole]] = faces[whole]
+    out[start[triangle]] = kept[triangle]
+    out[start[cut]] = halves[:, 0]
+    out[start[cut] + 1] = halves[:, 1]
+    return out, int(cut.sum())
 
 
 def complete_cells(points: np.ndarray) -> int:

@@ -151,6 +151,12 @@ def _frame(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return height / size, xy / size[:, None, None], length > 0
 
 
+def planar_convex(points: np.ndarray) -> np.ndarray:
+    """``(F,) bool``: which faces ``points (F, k, 3)`` are planar (within :data:`PLANAR`) and
+    convex, the faces a mesh keeps whole (zero-area ones too: the renderer drops them)."""
+    return _planar_convex(points)[0]
+
+
 def _planar_convex(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Which faces are planar and convex (turning one way, once around), and their 2D corners."""
     height, xy, area = _frame(points)

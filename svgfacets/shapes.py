@@ -832,17 +832,7 @@ def _grid_pieces(shape, points: np.ndarray, key: str) -> None:
     points = _welded(points)
     vertices, faces = grids.cells(points)
     check_budget(key, len(faces))
-    # A cell collapsed at a pole or at a degenerate patch corner is a triangle (the first of its
-    # coinciding corners kept, in order) or nothing (fewer than 3 distinct corners).
-    corners = vertices[faces]
-    same = np.all(corners[:, :, None] == corners[:, None, :], axis=-1)
-    first = np.stack([~same[:, i, :i].any(axis=1) for i in range(4)], axis=1)
-    lengths = first.sum(axis=1)
-    alive = lengths >= 3
-    if alive.any():
-        pieces, split = meshtools.pieces(vertices, faces[alive][first[alive]], lengths[alive])
-    else:                                   # every cell collapsed (u = [0, 2 pi] in one step, say): nothing to draw
-        pieces, split = np.zeros((0, 4), np.int64), 0
+    pieces, split = grids.pieces(vertices, faces)
     check_budget(key, len(pieces))
     shape._set("_points", points)
     shape._set("_vertices", vertices)

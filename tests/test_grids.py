@@ -392,3 +392,22 @@ def test_bad_arrays_from_python():
     with pytest.raises(sf.SceneError) as info:
         sf.bezier(vertices=np.zeros((3, 3)), patches=np.full((1, 16), 3))
     assert info.value.key == "patches[0][0]" and "must be <= 2" in info.value.message
+
+
+def test_cells_that_are_not_planar_or_not_convex_are_cut_inside():
+    vertices = np.array([[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0],         # a square: kept whole
+                         [0, 0, 0], [4, 0, 0], [1, 1, 0], [0, 4, 0],         # a dart, concave at corner 2
+                         [0, 0, 0], [1, 0, 0], [1, 1, 1], [0, 1, 0],         # not planar
+                         [0, 0, 0], [1, 0, 0], [1, 0, 0], [0, 1, 0]], float)  # a collapsed edge: a triangle
+    faces = np.arange(16).reshape(4, 4)
+    faces[3, 2] = 13                                    # the welded corner has one index
+    pieces, cut = grids.pieces(vertices, faces)
+    assert cut == 2 and len(pieces) == 1 + 2 + 2 + 1
+    np.testing.assert_array_equal(pieces[0], faces[0])
+    np.testing.assert_array_equal(pieces[-1], [12, 13, 15, 15])
+    dart = vertices[pieces[1:3]][:, :3, :2]
+    a, b = dart[:, 1] - dart[:, 0], dart[:, 2] - dart[:, 0]
+    areas = 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+    outline = vertices[4:8, :2]
+    shoelace = 0.5 * np.sum(outline[:, 0] * np.roll(outline[:, 1], -1) - np.roll(outline[:, 0], -1) * outline[:, 1])
+    assert np.all(areas > 0) and np.isclose(areas.sum(), shoelace)    # both halves inside, covering it
