@@ -807,6 +807,8 @@ def _axis(value, key: str, along: str, count: int, shape: tuple) -> np.ndarray:
     elif isinstance(value, np.ndarray) and value.ndim != 1:
         raise SceneError(key, f"must be a 1D or 2D array, got shape {value.shape}")
     else:
+        if isinstance(value, np.ndarray):
+            value = value.tolist() if value.dtype.kind in "iuf" else list(value)
         if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
             raise SceneError(key, f"must be a list of numbers, [min, max], or rows of numbers, got {_show(value)}")
         values = np.array([number(v, f"{key}[{i}]") for i, v in enumerate(value)], dtype=np.float64)

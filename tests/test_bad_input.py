@@ -205,6 +205,10 @@ WRONG_TYPES = [
     ("ground = [1, 2]\n", "ground", ["must be a table"]),
     ("[shape]\nkind = 'sphere'\n", "shape", ["array of tables", "[[shape]]"]),
     ("shape = [1, 2]\n", "shape[0]", ["must be a table"]),
+    ("[[shape]]\nkind = 'grid'\nz = 'x*y'\n", "shape[0].z", ["rows of numbers"]),
+    ("[[shape]]\nkind = 'grid'\nz = [[0, 1], [1, 2]]\nx = 'wide'\n", "shape[0].x", ["a list of numbers"]),
+    ("[[shape]]\nkind = 'parametric'\nu = 3\n", "shape[0].u", ["[start, end]"]),
+    ("[[shape]]\nkind = 'bezier'\npatches = 'teapot'\n", "shape[0].patches", ["16 [x, y, z] control points"]),
 ]
 
 
@@ -223,6 +227,7 @@ OUT_OF_SET = [
     ("[[shape]]\nkind = 'sphere'\nramp = 'purple'\n", "shape[0].ramp", ["'gold'", "'purple'"]),
     ("[[shape]]\nkind = 'mesh'\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nfaces = [[0, 1, 2]]\n"
      "closed = 'maybe'\n", "shape[0].closed", ["\"auto\"", "'maybe'"]),
+    ("[[shape]]\nkind = 'bezier'\nmodel = 'coffeepot'\n", "shape[0].model", ["'teapot'", "'coffeepot'"]),
 ]
 
 
