@@ -829,8 +829,8 @@ def _welded(points: np.ndarray) -> np.ndarray:
 
 
 def _grid_pieces(shape, points: np.ndarray, key: str) -> None:
-    """Welded ``points (p, m, n, 3)`` into the shape's facets: its complete cells,
-    each kept when planar and convex, else cut into two triangles (as a mesh's faces are)."""
+    """Welded ``points (p, m, n, 3)`` into the shape's facets: its complete cells, each
+    kept when planar and convex (a mesh face's rule), else cut into two triangles (:func:`svgfacets.grids.pieces`)."""
     points = _welded(points)
     vertices, faces = grids.cells(points)
     check_budget(key, len(faces))
