@@ -28,7 +28,8 @@ import pytest
 PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
-    "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile"},
+    "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "colormaps",
+             "colormap_tables"},
     "description": {"shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
                  "visibility", "hidden", "shadow", "layers", "svg", "writer", "render", "figures"},
