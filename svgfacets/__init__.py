@@ -10,7 +10,7 @@ __version__ = "0.1.0"
 from .figures import Figure, figure
 from .frame import Frame, prepare
 from .render import Stats, render
-from .scene import Animation, Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
+from .scene import Animation, Camera, Canvas, Colorbar, Ground, Light, Scene, load_scene, seed_scene
 from .shapes import (Box, Lampshade, Mesh, Pyramids, Revolution, Revolve, Sphere, Surface, Torus,
                      box, lampshade, mesh, pyramids, revolution, revolve, sphere, surface, torus)
 from .validate import SceneError
@@ -28,7 +28,7 @@ def __getattr__(name):
 
 
 __all__ = [
-    "Animation", "Box", "Camera", "Canvas", "Figure", "Frame", "Ground", "Lampshade", "Light", "Mesh",
+    "Animation", "Box", "Camera", "Canvas", "Colorbar", "Figure", "Frame", "Ground", "Lampshade", "Light", "Mesh",
     "Pyramids", "Revolution", "Revolve", "Scene", "SceneError", "Sphere", "Stats", "Surface",
     "Torus", "box", "compare", "figure", "lampshade", "load_scene", "mesh", "prepare", "pyramids",
     "rasterize", "reference", "render", "revolution", "revolve", "seed_scene", "sphere",

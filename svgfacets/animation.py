@@ -132,15 +132,21 @@ def strip(texts: list[str], count: int = 6, columns: int = 3, title: str = "fram
              f'xmlns:xlink="http://www.w3.org/1999/xlink" width="{width * columns}" '
              f'height="{height * rows}" viewBox="0 0 {number_text(cell_w * columns)} {number_text(cell_h * rows)}">'
              f'<title>{escape(title)}</title><defs><clipPath id="{prefix}cell">'
-             f'<rect width="{number_text(cell_w)}" height="{number_text(cell_h)}"/></clipPath></defs>']
+             f'<rect {_at(view)}width="{number_text(cell_w)}" height="{number_text(cell_h)}"/></clipPath></defs>']
     for slot, k in enumerate(chosen.tolist()):
         _, body = _frame_body(texts[k], f"{prefix}f{k}-")
-        x, y = cell_w * (slot % columns), cell_h * (slot // columns)
+        # A frame's viewBox starts left of or above 0 with a colour bar there.
+        x, y = cell_w * (slot % columns) - view[0], cell_h * (slot // columns) - view[1]
         # Groups moved into place (cairosvg is slow with nested <svg> elements).
         parts.append(f'<g transform="translate({number_text(x)},{number_text(y)})"><g clip-path="url(#{prefix}cell)">'
                      f'{body}</g></g>')
     parts.append("</svg>")
     return "".join(parts)
+
+
+def _at(view) -> str:
+    """The clip rectangle's ``x`` and ``y`` where the frames' viewBox does not start at 0, 0."""
+    return "" if view[0] == 0 and view[1] == 0 else f'x="{number_text(view[0])}" y="{number_text(view[1])}" '
 
 
 def _switch(k: int, count: int, duration: float, repeat: str) -> str:

@@ -27,6 +27,14 @@ class Facets:
         Ramp index (0..255) from the lighting; 0 until shaded.
     two_sided : (n,) bool
         Facets of open shapes, seen (and shaded) from either side.
+    palette : (n,) int64
+        The row of the frame's colour tables the facet's colour is read from
+        (with ``index``): its shape's until the frame is prepared, then its
+        shape's, or its colormap's, or its value's lit shades
+        (:func:`svgfacets.coloring.color`).
+    value : (n,) float64
+        The facet's value for colour by value; NaN for shapes coloured by
+        their ramp.
 
     Every array is sliced together by :meth:`take` and joined by
     :meth:`concat`, so nothing drifts out of step.
@@ -37,6 +45,8 @@ class Facets:
     normal: np.ndarray
     index: np.ndarray
     two_sided: np.ndarray
+    palette: np.ndarray
+    value: np.ndarray
 
     def __len__(self) -> int:
         return len(self.corners)
@@ -60,7 +70,7 @@ class Facets:
 
 def empty(corners: int = 4) -> Facets:
     return Facets(np.zeros((0, corners, 3)), np.zeros(0, np.int64), np.zeros((0, 3)),
-                  np.zeros(0, np.int64), np.zeros(0, bool))
+                  np.zeros(0, np.int64), np.zeros(0, bool), np.zeros(0, np.int64), np.zeros(0))
 
 
 def tessellate(shapes, size: float) -> tuple[Facets, int]:
@@ -70,14 +80,16 @@ def tessellate(shapes, size: float) -> tuple[Facets, int]:
     ``(RELATIVE_TOLERANCE * size) ** 2`` counts as zero. Returns the facets
     (normals as made, ramp index 0) and how many were dropped.
     """
-    corners, owners = [], []
+    corners, owners, values = [], [], []
     for number, shape in enumerate(shapes):
         try:
             made = np.asarray(shape.corners(), dtype=np.float64)
+            value = shape.facet_values(made)
         except SceneError as error:           # e.g. an expression that gives NaN
             raise error.within(f"shape[{number}]") from None
         corners.append(made)
         owners.append(np.full(len(made), number, dtype=np.int64))
+        values.append(np.full(len(made), np.nan) if value is None else value)
     if not corners:
         return empty(), 0
     corners = np.concatenate(corners) if len(corners) > 1 else corners[0]
@@ -85,6 +97,7 @@ def tessellate(shapes, size: float) -> tuple[Facets, int]:
     normals, areas = unit_normals(corners)
     closed = np.array([s.closed for s in shapes], dtype=bool)
     keep = areas > (RELATIVE_TOLERANCE * size) ** 2
-    facets = Facets(corners, owner, normals, np.zeros(len(corners), np.int64), ~closed[owner])
+    facets = Facets(corners, owner, normals, np.zeros(len(corners), np.int64), ~closed[owner], owner,
+                    np.concatenate(values))
     dropped = int((~keep).sum())
     return (facets if dropped == 0 else facets.take(keep)), dropped

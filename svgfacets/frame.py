@@ -15,11 +15,11 @@ value is derived twice.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .colors import hex_table
+from .coloring import color, hex_tables
 from .facets import Facets, tessellate
 from .geometry import RELATIVE_TOLERANCE
 from .lighting import clamped, shade
@@ -48,9 +48,13 @@ class Frame:
         written as integers in a viewBox scaled by it.
     size : float
         The largest shape's extent, the scale of every relative tolerance.
-    palettes : (shapes, 256, 3) uint8
-        Each shape's colour per ramp index.
-    tables : (shapes, 256) str
+    palettes : (rows, 256, 3) uint8
+        The colour tables: a facet's colour is ``palettes[facet.palette,
+        facet.index]``. One row per shape coloured by its ramp (row = shape
+        when no shape is coloured by value), or by value unlit (its
+        colormap), and one per level used by a shape coloured by value lit
+        (:mod:`svgfacets.coloring`).
+    tables : (rows, 256) str
         The same as ``'#rrggbb'``, formatted once.
     wire : (shapes,) bool
         Shapes drawn as wireframes.
@@ -58,6 +62,8 @@ class Frame:
         One closed convex shape: culling alone orders it.
     made, dropped : int
         Facets tessellated, and of those the zero-area ones left out.
+    ranges : (shapes, 2) float
+        Each shape's ``[low, high]`` of colour by value (NaN for the others).
     """
 
     scene: object
@@ -71,6 +77,7 @@ class Frame:
     convex: bool
     made: int
     dropped: int
+    ranges: np.ndarray | None = None
 
     @property
     def tolerance(self) -> float:
@@ -95,15 +102,28 @@ def prepare(scene) -> Frame:
     # Each shape's rule for facets turned away from the light (unlit = "auto").
     clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[facets.shape]
     facets = facets.replace(normal=normal, index=shade(normal, scene.light, view.eye, clamp))
+    palette, index, palettes, ranges = color(scene, facets)
+    facets = facets.replace(palette=palette, index=index)
     precision = 1 if scene.canvas.precision is None else scene.canvas.precision
-    palettes = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     shapes = scene.shapes
     return Frame(
         scene=scene, facets=facets, view=view, units=10 ** precision, size=size,
-        palettes=palettes, tables=np.stack([hex_table(p) for p in palettes]) if shapes else None,
+        palettes=palettes, tables=hex_tables(palettes) if shapes else None,
         wire=np.array([s.style == "wireframe" for s in shapes], dtype=bool),
         convex=len(shapes) == 1 and shapes[0].convex and shapes[0].closed,
-        made=len(facets) + dropped, dropped=dropped)
+        made=len(facets) + dropped, dropped=dropped, ranges=ranges)
+
+
+def keeping(frame: Frame, shapes: np.ndarray) -> Frame:
+    """The frame with only the facets of the shapes marked in ``shapes (shapes,) bool``.
+
+    Shape indices, colour tables and the view stay the frame's; ``convex``
+    is that of the shapes kept.
+    """
+    kept = np.flatnonzero(shapes)
+    only = frame.scene.shapes[kept[0]] if len(kept) == 1 else None
+    return replace(frame, facets=frame.facets.take(shapes[frame.facets.shape]),
+                   convex=only is not None and only.convex and only.closed)
 
 
 def snap(screen: np.ndarray, units: int) -> np.ndarray:

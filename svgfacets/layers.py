@@ -29,8 +29,9 @@ def silhouette(screen: np.ndarray, convex: bool, units: int) -> str:
     return path_data(*outline.union(screen)[:2]) if len(screen) else ""
 
 
-def bands(screen, shape, indices, tables, rank=None) -> list[Layer]:
-    """One path per colour: the outline of all polygons of one shape and ramp index.
+def bands(screen, rows, indices, tables, rank=None) -> list[Layer]:
+    """One path per colour: the outline of all polygons of one colour row and index
+    (``rows`` and ``indices`` per polygon, into ``tables``: a shape's ramp, or its colormap).
 
     For polygons whose drawing order does not matter (the visible facets of
     one closed convex shape, facets that overlap nothing, or polygons cut
@@ -42,7 +43,7 @@ def bands(screen, shape, indices, tables, rank=None) -> list[Layer]:
     """
     if len(screen) == 0:
         return []
-    values, group = np.unique((255 - indices) * len(tables) + shape, return_inverse=True)
+    values, group = np.unique((255 - indices) * len(tables) + rows, return_inverse=True)
     if rank is None:
         # Brightest first: the underlay's strokes of darker bands then lie over
         # brighter ones, never the reverse (measured: fewer out-of-range pixels
@@ -60,25 +61,25 @@ def bands(screen, shape, indices, tables, rank=None) -> list[Layer]:
     return [Layer(d, c, c) for d, c in zip(data, colors) if d]
 
 
-def runs(polygons, slots, indices, shape, wire, tables, background) -> list[Layer]:
+def runs(polygons, slots, indices, rows, wire, tables, background) -> list[Layer]:
     """Painter-ordered paths: consecutive polygons of one colour share a path.
 
     ``polygons (p, k, 2)`` int are drawn in the order of their ``slots
     (p,)`` (ascending; a polygon cut to its visible pieces has several
-    polygons in one slot); ``indices``, ``shape`` and ``wire`` are per slot.
+    polygons in one slot); ``indices``, ``rows`` (of ``tables``) and ``wire`` are per slot.
     Merging only consecutive slots keeps the drawing order exactly; a
     wireframe facet is its own path (filled with the background, stroked in
     the ramp's full colour), so later facets hide the lines behind them.
     """
-    key = shape * 256 + indices
+    key = rows * 256 + indices
     new = np.ones(len(key), dtype=bool)
     new[1:] = (key[1:] != key[:-1]) | wire[1:] | wire[:-1]
     run = np.cumsum(new) - 1
     points, starts, loop_run = outline.union(polygons, run[slots])
     data = grouped_path_data(points, starts, loop_run, int(run[-1]) + 1)
     first = np.flatnonzero(new)
-    fills = tables[shape[first], indices[first]].tolist()
-    lines = tables[shape[first], 205].tolist()
+    fills = tables[rows[first], indices[first]].tolist()
+    lines = tables[rows[first], 205].tolist()
     back = css_color(background)
     layers = []
     for d, fill, line, is_wire in zip(data, fills, lines, wire[first].tolist()):

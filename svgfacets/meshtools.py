@@ -101,12 +101,13 @@ def _fan_pattern(k: int) -> np.ndarray:
     return np.array(pieces)
 
 
-def pieces(vertices: np.ndarray, flat: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, int]:
+def pieces(vertices: np.ndarray, flat: np.ndarray, lengths: np.ndarray, owners: bool = False):
     """Facets ``(P, 4)`` of vertex indices (a triangle repeats its last) and the count of split faces.
 
     Triangles stay; planar convex quads stay; planar convex n-gons become a
     fan of quads; every other face (non-planar or non-convex) is cut into
-    triangles by ear clipping, all faces of one length at once.
+    triangles by ear clipping, all faces of one length at once. With
+    ``owners``, also the face each facet comes from, ``(P,) int``.
     """
     offsets = offsets_of(lengths)
     out, order, split = [], [], 0
@@ -130,7 +131,10 @@ def pieces(vertices: np.ndarray, flat: np.ndarray, lengths: np.ndarray) -> tuple
             order.append(np.repeat(rows[~good], k - 2))
             split += int((~good).sum())
     # The facets in the faces' own order (the "given" drawing order keeps its meaning).
-    keep = np.argsort(np.concatenate(order), kind="stable")
+    order = np.concatenate(order)
+    keep = np.argsort(order, kind="stable")
+    if owners:
+        return np.concatenate(out)[keep], split, order[keep]
     return np.concatenate(out)[keep], split
 
 
@@ -206,7 +210,7 @@ def _cross2(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def merge_vertices(vertices, flat, lengths):
+def merge_vertices(vertices, flat, lengths, details: bool = False):
     """Coincident vertices (within ``MERGE`` of the mesh size) merged; faces that
     collapse lose their repeated corners, and faces left with fewer than 3 are dropped.
 
@@ -216,7 +220,8 @@ def merge_vertices(vertices, flat, lengths):
     gap between two points crosses at most one of a cell edge and its
     half-shifted twin). Points sharing a cell take the least index among
     them, repeated until nothing changes. Returns ``(vertices, flat,
-    lengths)``; the kept vertices stay in their first order.
+    lengths)``; the kept vertices stay in their first order. With ``details``,
+    also the original index of each kept vertex and the mask of the faces kept.
     """
     low = vertices.min(axis=0)
     size = float(np.ptp(vertices, axis=0).max()) or 1.0
@@ -246,6 +251,8 @@ def merge_vertices(vertices, flat, lengths):
     face_of = np.repeat(np.arange(len(lengths)), lengths)
     alive = new_lengths >= 3
     keep &= alive[face_of]
+    if details:
+        return merged, flat[keep], new_lengths[alive], np.flatnonzero(keep_vertex), alive
     return merged, flat[keep], new_lengths[alive]
 
 

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import svg
+from . import svg, translucency
+from .colorbar import colorbar
 from .colors import css_color
 from .frame import Frame, prepare
 from .geometry import pad_corners
@@ -49,9 +50,14 @@ def render(scene, path=None, *, stats: Stats | None = None, scale: float = 1.0) 
     """
     stats = stats if stats is not None else Stats()
     frame = prepare(scene)
-    shadow = shadow_layer(frame)
-    arrangement = arrange(frame)
-    picture = compose(frame, arrangement, shadow, stats)
+    translucent = translucency.translucent_shapes(frame)
+    if translucent or any(s.opacity < 1 for s in scene.shapes):
+        picture = compose_translucent(frame, translucent, stats)
+    else:
+        shadow = shadow_layer(frame)
+        arrangement = arrange(frame)
+        picture = compose(frame, arrangement, shadow, stats)
+    picture.colorbar = colorbar(frame.scene, frame.ranges)
     text = XML_HEADER + svg.to_svg(picture)
     if path is not None:
         write_output(text, path, scale=scale)
@@ -79,11 +85,29 @@ def compose(frame: Frame, arrangement: Arrangement, shadow: Layer | None, stats:
                    describe(frame.scene, stats), ground, shadow, groups, arrangement.ground_slot)
 
 
-def describe(scene, stats: Stats) -> str:
+def compose_translucent(frame: Frame, translucent: list, stats: Stats) -> Picture:
+    """The opaque shapes' picture, then each translucent shape's front surface as a group at its
+    opacity (:mod:`svgfacets.translucency`)."""
+    solid = translucency.opaque(frame)
+    picture = compose(solid, arrange(solid), shadow_layer(solid), stats)
+    cover = None
+    if frame.scene.ground is not None:
+        cover = frame.to_units(frame.scene.ground.polygon())[None]
+    for shape in translucent:
+        layers, outline = translucency.front_surface(frame, shape, visible, cover, Stats())
+        if layers:
+            picture.overlays.append((layers, outline, frame.scene.shapes[shape].opacity))
+            stats.paths += len(layers)
+    picture.description = describe(frame.scene, stats, len(translucent))
+    return picture
+
+
+def describe(scene, stats: Stats, translucent: int = 0) -> str:
     """The SVG's ``<desc>``: the canvas's own, or what the render did."""
     return scene.canvas.description or (
         f"{stats.facets} facets, {stats.dropped} of zero area dropped, {stats.culled} culled, "
-        f"{stats.hidden} hidden; order: {stats.order or 'none'}; {stats.paths} paths")
+        f"{stats.hidden} hidden; order: {stats.order or 'none'}; {stats.paths} paths"
+        + (f"; {translucent} translucent" if translucent else ""))
 
 
 def draw(frame: Frame, batch: Batch, cover, stats: Stats):
@@ -101,6 +125,37 @@ def draw(frame: Frame, batch: Batch, cover, stats: Stats):
     if frame.convex and frame.scene.order == "auto" and wire.any():
         stats.drawn += len(facets)
         return wire_edges(screen, tables[0]), ""
+    seen = visible(frame, batch, screen, wire, cover, stats)
+    layers = drawn_layers(seen, facets, wire, tables, frame.scene.canvas.background)
+    if frame.convex:
+        return layers, silhouette(screen, True, frame.units)
+    return layers, silhouette(screen[~wire & seen.drawn], False, frame.units)
+
+
+@dataclass
+class Drawn:
+    """What is drawn of a batch, in SVG units, with the facet each polygon comes from.
+
+    ``banded (m, K, 2)`` are drawn in any order (they overlap nothing else
+    drawn), by colour bands; ``rank (m,)``, where given, is their place in
+    the exact order (:func:`svgfacets.layers.bands`). ``ordered (p, K, 2)``
+    are drawn in the order of their ``slots (p,)`` (ascending), slot ``i``
+    being a part of facet ``parents[i]``. ``drawn (n,)``: the facets some
+    part of which is drawn.
+    """
+
+    banded: np.ndarray
+    owners: np.ndarray
+    rank: np.ndarray | None
+    ordered: np.ndarray
+    slots: np.ndarray
+    parents: np.ndarray
+    drawn: np.ndarray
+
+
+def visible(frame: Frame, batch: Batch, screen, wire, cover, stats: Stats) -> Drawn:
+    """A batch's polygons cut to what is seen (:func:`svgfacets.hidden.seen_parts`), as :class:`Drawn`."""
+    facets = batch.facets
     ordered = frame.to_units(batch.polygons)
     seen = seen_parts(batch, screen, ordered, wire, cover, frame.units)
     stats.hidden += seen.hidden
@@ -128,16 +183,22 @@ def draw(frame: Frame, batch: Batch, cover, stats: Stats):
         rank = np.concatenate([np.full(len(owners[0]) + len(owners[1]), -1.0), np.concatenate(slots)])
         polygons, parents = [], parents[:0]
     width = max(p.shape[1] for p in banded)
-    owners = np.concatenate(owners)
-    layers = bands(np.concatenate([pad_corners(p, width) for p in banded]),
-                   facets.shape[owners], facets.index[owners], tables, rank)
+    banded = np.concatenate([pad_corners(p, width) for p in banded])
     if len(parents):
         width = max(p.shape[1] for p in polygons)
         polygons, slots = np.concatenate([pad_corners(p, width) for p in polygons]), np.concatenate(slots)
         by_slot = np.argsort(slots, kind="stable")
-        layers += runs(polygons[by_slot], slots[by_slot], facets.index[parents], facets.shape[parents],
-                       wire[parents], tables, frame.scene.canvas.background)
-    shaded = ~wire & drawn
-    if frame.convex:
-        return layers, silhouette(screen, True, frame.units)
-    return layers, silhouette(screen[shaded], False, frame.units)
+        polygons, slots = polygons[by_slot], slots[by_slot]
+    else:
+        polygons, slots = np.zeros((0, screen.shape[1], 2), np.int64), np.zeros(0, np.int64)
+    return Drawn(banded, np.concatenate(owners), rank, polygons, slots, parents, drawn)
+
+
+def drawn_layers(seen: Drawn, facets, wire, tables, background) -> list:
+    """The colour bands of what is drawn in any order, then the runs of what is drawn in order."""
+    layers = bands(seen.banded, facets.palette[seen.owners], facets.index[seen.owners], tables, seen.rank)
+    if len(seen.parents):
+        parents = seen.parents
+        layers += runs(seen.ordered, seen.slots, facets.index[parents], facets.palette[parents],
+                       wire[parents], tables, background)
+    return layers

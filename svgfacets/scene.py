@@ -194,6 +194,49 @@ class Animation:
                 for t in steps]
 
 
+#: Where a colour bar stands, beside the canvas.
+POSITIONS = ("right", "left", "top", "bottom")
+
+
+@dataclass(frozen=True)
+class Colorbar:
+    """A colour bar beside the figure: the colormap of a shape coloured by value, ticked on its range.
+
+    ``shape`` is that shape's index (by default the first with ``color_by``).
+    The bar stands on the ``position`` side of the canvas, which the SVG
+    grows by the bar's room; the figure itself keeps its place and size.
+    ``size = [thickness, length]`` in px (by default 16 by 70 % of the
+    canvas's side along the bar). ``ticks``: about how many ticks, at round
+    values, or the values themselves (those outside the range are left
+    out). ``label`` is written beside the bar (along it, turned, when the
+    bar stands upright). ``color`` paints the outline, ticks and text (by
+    default black on a light background, white on a dark one).
+    """
+
+    shape: Annotated[int, Bounds(0)] | None = None
+    position: Literal[POSITIONS] = "right"
+    size: Annotated[Vec2, Bounds(1, 100_000)] | None = None
+    ticks: Annotated[int, Bounds(0, 50)] | tuple[float, ...] = 5
+    label: str = ""
+    font_size: Annotated[float, Bounds(1, 200)] = 12.0
+    color: Color | None = None
+
+    def __post_init__(self):
+        if self.shape is not None:
+            _set(self, "shape", checked(self, "shape"))
+        _set(self, "position", choice(self.position, "position", POSITIONS))
+        if self.size is not None:
+            _set(self, "size", checked(self, "size"))
+        if isinstance(self.ticks, (list, tuple)):
+            _set(self, "ticks", tuple(number(v, f"ticks[{i}]") for i, v in enumerate(self.ticks)))
+        else:
+            _set(self, "ticks", number(self.ticks, "ticks", integer=True, low=0, high=50))
+        _set(self, "label", text(self.label, "label"))
+        _set(self, "font_size", checked(self, "font_size"))
+        if self.color is not None:
+            colors.parse_color(self.color, "color")
+
+
 @dataclass(frozen=True)
 class Scene:
     """Shapes, canvas, camera, light and an optional ground.
@@ -218,12 +261,17 @@ class Scene:
     order: Literal[ORDERS] = "auto"
     animation: Animation | None = None
     pair_budget: Annotated[int, Bounds(1)] | None = None
+    colorbar: Colorbar | None = None
 
     def __post_init__(self):
         shapes = tuple(self.shapes) if not isinstance(self.shapes, Shape) else (self.shapes,)
         for i, shape in enumerate(shapes):
             if not isinstance(shape, Shape):
                 raise SceneError(f"shape[{i}]", f"must be a shape (sphere, torus), got {type(shape).__name__}")
+            try:
+                shape.check_values()
+            except SceneError as error:
+                raise error.within(f"shape[{i}]") from None
         _set(self, "shapes", shapes)
         check_budget("shapes", sum(shape.facet_count() for shape in shapes))
         for name, cls in (("canvas", Canvas), ("camera", Camera), ("light", Light)):
@@ -238,6 +286,32 @@ class Scene:
             environment_budget("SVGFACETS_MAX_PAIRS", low=1)       # a bad value fails here, before any work
         if self.animation is not None and not isinstance(self.animation, Animation):
             raise SceneError("animation", "must be an Animation or None")
+        if self.colorbar is not None:
+            self._check_colorbar()
+
+    def _check_colorbar(self):
+        if not isinstance(self.colorbar, Colorbar):
+            raise SceneError("colorbar", "must be a Colorbar or None")
+        valued = [i for i, s in enumerate(self.shapes) if s.color_by is not None]
+        index = self.colorbar.shape
+        if index is None:
+            if not valued:
+                raise SceneError("colorbar", "needs a shape coloured by value (give one color_by)")
+        elif index not in valued:
+            which = (f"shape[{index}] has no color_by" if index < len(self.shapes)
+                     else f"there are {len(self.shapes)} shapes")
+            allowed = ", ".join(map(str, valued)) or "none"
+            raise SceneError("colorbar.shape", f"must be the index of a shape coloured by value ({allowed}): "
+                                               f"{which}")
+
+    @property
+    def colorbar_shape(self) -> int | None:
+        """The index of the shape the colour bar shows, or ``None`` without a bar."""
+        if self.colorbar is None:
+            return None
+        if self.colorbar.shape is not None:
+            return self.colorbar.shape
+        return next(i for i, s in enumerate(self.shapes) if s.color_by is not None)
 
     def replace(self, **changes) -> "Scene":
         return replace(self, **changes)
@@ -306,7 +380,7 @@ def mesh_scene(path):
                  canvas=Canvas(title=f"svgfacets: {Path(name).name}"))
 
 
-TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground}
+TABLES = {"canvas": Canvas, "camera": Camera, "light": Light, "ground": Ground, "colorbar": Colorbar}
 
 #: The top-level keys of a scene file: the tables, the ``[[shape]]`` entries,
 #: and the :class:`Scene` fields ``order``, ``animation`` and ``pair_budget``.
@@ -392,6 +466,9 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
             choice(kind, f"{where}.kind", tuple(KINDS))
             if kind == "mesh" and "file" in params:
                 params = _mesh_from_file(params, file, where)
+            if isinstance(params.get("values"), str) and file is not None:
+                path = Path(params["values"])          # a file of values, relative to the scene file
+                params["values"] = str(path if path.is_absolute() else Path(file).parent / path)
             try:
                 shapes.append(make(kind, params))
             except SceneError as error:

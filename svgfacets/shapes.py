@@ -17,7 +17,8 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colors, meshfile, meshtools
+from . import colormaps, colors, meshfile, meshtools, values as data
+from .colormaps import COLOR_BY, Colormap
 from .colors import Color, Ramp
 from .expression import as_function, evaluate_finite
 from .geometry import place, rotation
@@ -33,10 +34,25 @@ STYLES = ("shaded", "wireframe")
 Formula = Annotated[str, Meaning("a formula: numbers, the variables, the params, pi, e, + - * / **, "
                                  "parentheses and exp sin cos tan sqrt log abs arctan2 hypot minimum maximum")]
 
+#: Values to colour a shape by: numbers, rows of numbers, or a file of them.
+Values = Annotated[tuple[float, ...] | tuple[tuple[float, ...], ...] | str,
+                   Meaning("one number per vertex (mesh, surface) or per facet, as a list, rows of a grid, "
+                           "or a .npy or .csv file relative to the scene file")] | np.ndarray
+
 
 @dataclass(frozen=True)
 class Shape:
-    """Fields common to every shape: colour ramp, style and rotation."""
+    """Fields common to every shape: colour ramp, style and rotation, colour by value, opacity.
+
+    ``color_by`` (``"x"``, ``"y"``, ``"z"`` or ``"values"``) colours the
+    shape by a value instead of its ramp: each facet takes the ``colormap``
+    entry of its value over ``range`` (the data's by default), shaded by the
+    lighting when ``lit`` (:mod:`svgfacets.colormaps`). A facet's value is
+    the mean of its distinct corners' coordinate, or of the ``values`` of its
+    vertices, or its own value when ``values`` has one per facet.
+    ``opacity`` below 1 draws the shape's front surface as a translucent
+    group over what lies behind it (:mod:`svgfacets.translucency`).
+    """
 
     center: Vec3 = (0.0, 0.0, 0.0)
     ramp: Ramp = "red"
@@ -44,6 +60,12 @@ class Shape:
     rotate: Vec3 = (0.0, 0.0, 0.0)
     tolerance: Positive | None = None
     shading_tolerance: Positive | None = None
+    color_by: Literal[COLOR_BY] | None = None
+    values: Values | None = None
+    colormap: Colormap = "viridis"
+    range: Vec2 | None = None
+    lit: bool = False
+    opacity: Annotated[float, Bounds(0, 1)] = 1.0
 
     closed = True   # back faces can be culled
     convex = True   # visible facets never overlap each other in projection
@@ -70,6 +92,95 @@ class Shape:
             tuple(s) if isinstance(s, list) else s for s in self.ramp)
         self._set("ramp", ramp)
         colors.ramp(ramp)  # validates
+        self._check_coloring()
+
+    def _check_coloring(self):
+        """The colour-by-value and opacity fields; ``values`` is checked against the
+        facet and vertex counts by :meth:`check_values`, once the shape's own fields are."""
+        self._set("opacity", checked(self, "opacity"))
+        boolean(self.lit, "lit")
+        if not isinstance(self.colormap, (str, list, tuple)):
+            raise SceneError("colormap", f"must be a colormap name or a list of colour stops, got {self.colormap!r}")
+        colormap = self.colormap if isinstance(self.colormap, str) else tuple(
+            tuple(s) if isinstance(s, list) else s for s in self.colormap)
+        self._set("colormap", colormap)
+        colormaps.colormap(colormap)        # validates
+        if self.range is not None:
+            low, high = vector(self.range, "range", 2)
+            if not high > low:
+                raise SceneError("range", f"must be [low, high] with low < high, got [{low:g}, {high:g}]")
+            self._set("range", (low, high))
+        if self.color_by is not None:
+            choice(self.color_by, "color_by", COLOR_BY)
+            if self.style == "wireframe":
+                raise SceneError("color_by", "needs style = 'shaded' (a wireframe is drawn in its ramp's colour)")
+        if self.opacity < 1 and self.style == "wireframe":
+            raise SceneError("opacity", "must be 1 for a wireframe (only shaded shapes can be translucent)")
+        if self.values is None:
+            self._set("_values", None)
+            if self.color_by == "values":
+                raise SceneError("values", "is missing: color_by = 'values' needs one value per vertex or facet")
+            return
+        if self.color_by != "values":
+            raise SceneError("values", f"needs color_by = 'values', got color_by = {self.color_by!r}")
+        if self.tolerance is not None or self.shading_tolerance is not None:
+            raise SceneError("values", "cannot be given with tolerance or shading_tolerance "
+                                       "(the tolerance chooses the facet count the values must match)")
+        array = data.as_values(self.values, "values")
+        self._set("_values", array)
+        self._set("values", tuple(array.tolist()) if array.ndim == 1 else tuple(map(tuple, array.tolist())))
+
+    def vertex_count(self) -> int | None:
+        """How many vertices ``values`` may give one value each (``None``: values per facet only)."""
+        return None
+
+    def value_facet_count(self) -> int:
+        """How many values ``values`` has with one per facet (a mesh: per face)."""
+        return self.facet_count()
+
+    def check_values(self, facets: int | None = None, vertices: int | None = None) -> None:
+        """Refuse ``values`` of the wrong length: one per facet, or one per vertex where the shape
+        has them (``facets`` and ``vertices``: those counts, when not yet the shape's own)."""
+        if self._values is None:
+            return
+        facets = self.value_facet_count() if facets is None else facets
+        vertices = self.vertex_count() if vertices is None else vertices
+        count = self._values.size
+        if self._values.ndim == 1 and count in (facets, vertices):
+            return
+        if self._values.ndim == 2 and count in (facets, vertices):
+            raise SceneError("values", f"must be a flat list of {count} numbers for a {self.kind} "
+                                       f"(rows are for a surface's grid), got rows of shape {self._values.shape}")
+        each = f"{facets:,} (one per facet)" + ("" if vertices is None else f" or {vertices:,} (one per vertex)")
+        raise SceneError("values", f"must have {each} numbers, got {count:,}")
+
+    def facet_values(self, corners: np.ndarray) -> np.ndarray | None:
+        """``(n,) float``: the value of each facet ``corners()`` made, or ``None`` without ``color_by``."""
+        if self.color_by is None:
+            return None
+        if self.color_by != "values":
+            return data.corner_means(corners, "xyz".index(self.color_by))
+        if self._values.size != self.vertex_count():
+            return self._facet_order(self._values).astype(np.float64)
+        return data.facet_means(self._vertex_order(self._values), self.facet_vertices())
+
+    def data_range(self) -> tuple[float, float] | None:
+        """The ``values`` given: ``(min, max)`` (``None`` for x, y, z, measured on the facets)."""
+        if self._values is None:
+            return None
+        return float(self._values.min()), float(self._values.max())
+
+    def _facet_order(self, values: np.ndarray) -> np.ndarray:
+        """Per-facet values in the order of ``corners()``."""
+        return values.ravel()
+
+    def _vertex_order(self, values: np.ndarray) -> np.ndarray:
+        """Per-vertex values in the numbering of :meth:`facet_vertices`."""
+        return values.ravel()
+
+    def facet_vertices(self) -> np.ndarray:
+        """``(n, 4) int``: each facet's vertex indices (shapes with :meth:`vertex_count`)."""
+        raise NotImplementedError  # pragma: no cover
 
     def _set(self, name, value):
         object.__setattr__(self, name, value)
@@ -520,24 +631,43 @@ class Mesh(Shape):
         if not (isinstance(self.closed, bool) or self.closed == "auto"):
             raise SceneError("closed", f"must be true, false or \"auto\", got {self.closed!r}")
         check_budget("faces", len(lengths))
+        self.check_values(facets=len(lengths), vertices=len(vertices))
+        given = len(vertices)
         flipped = 0
         if self.closed == "auto":
-            vertices, flat, lengths = meshtools.merge_vertices(vertices, flat, lengths)
+            vertices, flat, lengths, kept, alive = meshtools.merge_vertices(vertices, flat, lengths, details=True)
             if not len(lengths):
                 raise SceneError("faces", "every face has fewer than 3 distinct corners")
             closed, flat, flipped = meshtools.orient(vertices, flat, lengths)
             self._set("closed", closed)
-        pieces, split = meshtools.pieces(vertices, flat, lengths)
+            if self._values is not None:        # the values follow the merged vertices, or the faces kept
+                values = self._values[kept] if self._values.size == given else self._values[alive]
+                self._set("_values", values)
+                self._set("values", tuple(values.tolist()))
+        pieces, split, owner = meshtools.pieces(vertices, flat, lengths, owners=True)
         check_budget("faces", len(pieces))
         self._set("vertices", tuple(zip(*vertices.T.tolist())))
         self._set("faces", meshtools.to_tuples(flat, lengths))
         self._set("_points", vertices)
         self._set("_pieces", pieces)
+        self._set("_piece_face", owner)
         self._set("split_faces", split)
         self._set("flipped_faces", flipped)
 
     def facet_count(self) -> int:
         return len(self._pieces)
+
+    def vertex_count(self) -> int:
+        return len(self._points)
+
+    def value_facet_count(self) -> int:
+        return len(self.faces)
+
+    def facet_vertices(self) -> np.ndarray:
+        return self._pieces
+
+    def _facet_order(self, values):
+        return values[self._piece_face]
 
     def extent(self) -> float:
         return float(np.abs(self._points).max())
@@ -668,6 +798,33 @@ class Surface(Shape):
 
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
+
+    # Values on the grid, as numpy's meshgrid and matplotlib's plot_surface lay
+    # them out: row j is y_j, column i is x_i; (ny + 1, nx + 1) at the
+    # vertices, (ny, nx) per cell; a flat list is those rows one after another.
+
+    def vertex_count(self) -> int:
+        return (self.resolution[0] + 1) * (self.resolution[1] + 1)
+
+    def check_values(self, facets=None, vertices=None) -> None:
+        nx, ny = self.resolution
+        if self._values is not None and self._values.ndim == 2:
+            if self._values.shape not in ((ny + 1, nx + 1), (ny, nx)):
+                raise SceneError("values", f"must be rows of shape ({ny + 1}, {nx + 1}) (one per vertex: "
+                                           f"a row per y, a column per x) or ({ny}, {nx}) (one per cell), "
+                                           f"got {self._values.shape}")
+            return
+        super().check_values(facets, vertices)
+
+    def facet_vertices(self) -> np.ndarray:
+        nx, ny = self.resolution
+        i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")     # the facets' order: x major
+        corner = (j * (nx + 1) + i).ravel()
+        return np.stack([corner, corner + 1, corner + nx + 2, corner + nx + 1], axis=1)
+
+    def _facet_order(self, values):
+        nx, ny = self.resolution
+        return values.reshape(ny, nx).T.ravel()
 
     def for_zoom(self, zoom, light):
         if self.tolerance is None:

@@ -134,6 +134,11 @@ class Picture:
     shadow: Layer | None = None     # clipped to the ground
     groups: list = field(default_factory=list)   # (layers, silhouette) batches, back to front
     ground_slot: int = 0            # how many groups come before the ground
+    # Drawn after everything: (layers, silhouette, opacity) of each translucent
+    # shape's front surface (svgfacets.translucency), and the colour bar. Left
+    # out of repr (and so of the hash of figures without them).
+    overlays: list = field(default_factory=list, repr=False)
+    colorbar: object = field(default=None, repr=False)
 
 
 def to_svg(picture: Picture) -> str:
@@ -146,10 +151,16 @@ def to_svg(picture: Picture) -> str:
     """
     s = picture.units
     prefix = figure_prefix(picture)
-    drawing = svgwrite.Drawing(size=(picture.width, picture.height), profile="full", debug=False)
-    drawing.viewbox(0, 0, picture.width * s, picture.height * s)
+    # A colour bar widens the picture beyond the canvas, on its side.
+    left, top, right, bottom = picture.colorbar.room if picture.colorbar else (0, 0, 0, 0)
+    width, height = picture.width + left + right, picture.height + top + bottom
+    drawing = svgwrite.Drawing(size=(width, height), profile="full", debug=False)
+    drawing.viewbox(-left * s, -top * s, width * s, height * s)
     drawing.set_desc(title=picture.title, desc=picture.description or None)
-    drawing.add(drawing.rect(size=(picture.width * s, picture.height * s), fill=picture.background))
+    if picture.colorbar:
+        drawing.add(drawing.rect(insert=(-left * s, -top * s), size=(width * s, height * s), fill=picture.background))
+    else:
+        drawing.add(drawing.rect(size=(picture.width * s, picture.height * s), fill=picture.background))
     for slot, (layers, silhouette) in enumerate(picture.groups):
         if slot == picture.ground_slot:
             _ground(drawing, picture, prefix)
@@ -157,6 +168,11 @@ def to_svg(picture: Picture) -> str:
         _facets(drawing, layers, silhouette, s, prefix, "" if slot == len(picture.groups) - 1 else f"-{slot}")
     if picture.ground_slot >= len(picture.groups):
         _ground(drawing, picture, prefix)
+    for number, (layers, silhouette, opacity) in enumerate(picture.overlays):
+        group = drawing.add(drawing.g(opacity=number_text(opacity, 4)))
+        _facets(drawing, layers, silhouette, s, prefix, f"-translucent-{number}", group)
+    if picture.colorbar:
+        _colorbar(drawing, picture.colorbar, s)
     return drawing.tostring()
 
 
@@ -166,7 +182,8 @@ def figure_prefix(picture: Picture) -> str:
     The same picture always gets the same prefix (same bytes); two
     different ones get different prefixes but for a 1 in 4 billion chance.
     """
-    digest = hashlib.sha256(repr((picture, UNDERLAY_WIDTH)).encode("utf-8")).hexdigest()
+    extras = ((picture.overlays,) if picture.overlays else ()) + ((picture.colorbar,) if picture.colorbar else ())
+    digest = hashlib.sha256(repr((picture, UNDERLAY_WIDTH) + extras).encode("utf-8")).hexdigest()
     return f"sf{digest[:8]}-"
 
 
@@ -181,11 +198,13 @@ def _ground(drawing, picture: Picture, prefix: str) -> None:
         drawing.add(drawing.path(d=picture.shadow.d, fill=picture.shadow.fill, clip_path=f"url(#{prefix}ground)"))
 
 
-def _facets(drawing, layers, silhouette: str, s: int, prefix: str, suffix: str) -> None:
-    """Facet paths defined once, drawn as the underlay then exactly (see the module doc).
+def _facets(drawing, layers, silhouette: str, s: int, prefix: str, suffix: str, parent=None) -> None:
+    """Facet paths defined once, drawn as the underlay then exactly (see the module doc),
+    into ``parent`` (a group; by default the drawing).
 
     Ids ``{prefix}facets{suffix}`` and ``{prefix}silhouette{suffix}``.
     """
+    parent = drawing if parent is None else parent
     if not layers:
         return
     # The paths of the underlay's colours keep a stroke of their own colour;
@@ -204,12 +223,12 @@ def _facets(drawing, layers, silhouette: str, s: int, prefix: str, suffix: str) 
     if UNDERLAY_WIDTH and silhouette and hides:
         clip = drawing.defs.add(drawing.clipPath(id=f"{prefix}silhouette{suffix}"))
         clip.add(drawing.path(d=silhouette))
-        drawing.add(drawing.use(f"#{prefix}facets{suffix}", stroke_width=number_text(UNDERLAY_WIDTH * s),
-                                stroke_linejoin="round", clip_path=f"url(#{prefix}silhouette{suffix})"))
+        parent.add(drawing.use(f"#{prefix}facets{suffix}", stroke_width=number_text(UNDERLAY_WIDTH * s),
+                               stroke_linejoin="round", clip_path=f"url(#{prefix}silhouette{suffix})"))
     if hides:
-        drawing.add(drawing.use(f"#{prefix}facets{suffix}", stroke_width="0", stroke_opacity="0"))
+        parent.add(drawing.use(f"#{prefix}facets{suffix}", stroke_width="0", stroke_opacity="0"))
     else:
-        drawing.add(drawing.use(f"#{prefix}facets{suffix}"))
+        parent.add(drawing.use(f"#{prefix}facets{suffix}"))
 
 
 def _attributes(layer: Layer, units: int) -> dict:
@@ -228,3 +247,29 @@ def number_text(value: float, decimals: int = 3) -> str:
     text = f"{value:.{decimals}f}".rstrip("0").rstrip(".")
     return text or "0"
 
+
+
+#: The colour bar's text: fonts that cairosvg (through fontconfig), Chromium and PDF viewers find.
+FONTS = "DejaVu Sans, Liberation Sans, Arial, Helvetica, sans-serif"
+
+
+def _colorbar(drawing, bar, s: int) -> None:
+    """The colour bar (:class:`svgfacets.colorbar.Bar`): its levels, outline, ticks and text."""
+    def u(value):
+        return int(round(value * s))
+
+    levels = drawing.add(drawing.g())
+    for x, y, w, h, colour in bar.levels:
+        levels.add(drawing.path(d=f"M{u(x)} {u(y)}h{u(w)}v{u(h)}h{-u(w)}z", fill=colour))
+    x, y, w, h = bar.box
+    line = number_text(s)
+    drawing.add(drawing.path(d=f"M{u(x)} {u(y)}h{u(w)}v{u(h)}h{-u(w)}z", fill="none", stroke=bar.color,
+                             stroke_width=line))
+    if bar.ticks:
+        d = "".join(f"M{u(x0)} {u(y0)}L{u(x1)} {u(y1)}" for x0, y0, x1, y1 in bar.ticks)
+        drawing.add(drawing.path(d=d, fill="none", stroke=bar.color, stroke_width=line))
+    if bar.texts:
+        texts = drawing.add(drawing.g(font_family=FONTS, font_size=number_text(bar.font_size * s), fill=bar.color))
+        for x, y, content, anchor, turned in bar.texts:
+            extra = {"transform": f"rotate(-90 {u(x)} {u(y)})"} if turned else {}
+            texts.add(drawing.text(content, insert=(u(x), u(y)), text_anchor=anchor, **extra))

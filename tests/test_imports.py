@@ -29,10 +29,11 @@ PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "colormaps",
-             "colormap_tables"},
+             "colormap_tables", "values"},
     "description": {"shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
-                 "visibility", "hidden", "shadow", "layers", "svg", "writer", "render", "figures"},
+                 "visibility", "hidden", "shadow", "layers", "svg", "writer", "render", "figures", "coloring",
+                 "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
 }

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..colors import css_color
 from ..frame import prepare
 from ..geometry import depth_planes, pad_corners, signed_area2
 from ..ordering import arrange
@@ -34,12 +35,13 @@ def draw_list(scene):
         polygons.append(np.concatenate([pad_corners(batch.facets.corners[batch.free], width),
                                         pad_corners(batch.polygons, width)]))
         owners = np.concatenate([np.flatnonzero(batch.free), batch.parents])
-        owners_of.append((batch.facets.shape[owners], batch.facets.index[owners]))
+        owners_of.append((batch.facets.shape[owners], batch.facets.index[owners], batch.facets.palette[owners]))
     width = max(p.shape[1] for p in polygons)
     polygons = np.concatenate([pad_corners(p, width) for p in polygons])
-    shapes = np.concatenate([s for s, _ in owners_of])
-    indices = np.concatenate([i for _, i in owners_of])
-    return (frame.view.project(polygons), frame.palettes[shapes, indices], shapes, frame.view.depth(polygons))
+    shapes = np.concatenate([s for s, _, _ in owners_of])
+    indices = np.concatenate([i for _, i, _ in owners_of])
+    rows = np.concatenate([r for _, _, r in owners_of])
+    return (frame.view.project(polygons), frame.palettes[rows, indices], shapes, frame.view.depth(polygons))
 
 
 def pixel_candidates(polygons, width, height, pad=0):
@@ -82,7 +84,7 @@ def erode(mask, steps=1):
     return mask
 
 
-def zbuffer(polygons, depths, width, height, factor=4):
+def zbuffer(polygons, depths, width, height, factor=4, with_depth=False):
     """Nearest facet at each of ``factor`` x ``factor`` samples per pixel.
 
     Parameters
@@ -90,7 +92,8 @@ def zbuffer(polygons, depths, width, height, factor=4):
     polygons : (n, k, 2) float, screen px (convex, planar facets)
     depths : (n, k) float, depth of each corner (larger = farther)
 
-    Returns ``(h * factor, w * factor) int``: facet index, -1 for none.
+    Returns ``(h * factor, w * factor) int``: facet index, -1 for none (and,
+    ``with_depth``, the depth there, ``inf`` for none).
     Depth is interpolated on each facet's plane, an affine function of the
     screen position under the parallel projection; equal depths keep the
     lower index.
@@ -115,6 +118,8 @@ def zbuffer(polygons, depths, width, height, factor=4):
         better = depth < best[flat]
         best[flat[better]] = depth[better]
         winner[flat[better]] = index[better]
+    if with_depth:
+        return winner.reshape(h, w), best.reshape(h, w)
     return winner.reshape(h, w)
 
 
@@ -142,4 +147,70 @@ def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
     raster = rasterize(render(scene), scale=scale)[..., :3].astype(int)
     expected = np.asarray(rgb, dtype=int)[np.maximum(first, 0)]
     wrong = checked & np.any(np.abs(raster - expected) > 2, axis=-1)
+    return int(wrong.sum()), int(checked.sum())
+
+
+def blended_zbuffer(scene, scale=1, factor=4):
+    """The picture a scene with translucent shapes should show, from z-buffers alone.
+
+    Independently of the order, the hidden-polygon removal and the SVG: one
+    z-buffer of the opaque shapes' facets (back faces of closed shapes
+    culled) gives each sample its colour, or the background's; then, for
+    each translucent shape, farthest first by the mean depth of its facets,
+    a z-buffer of its own facets gives its nearest facet, which is
+    composited at its opacity (``a * facet + (1 - a) * below``) where it is
+    nearer than the opaque one. Scenes without a ground only.
+
+    Returns ``(expected (h, w, 3) float, uniform (h, w) bool)``: the colour
+    of each pixel, and whether every sample of the pixel and of its 8
+    neighbours has that colour (the pixels worth checking: facets of one
+    colour may meet there, but no edge between colours is near).
+    """
+    if scene.ground is not None:
+        raise ValueError("blended_zbuffer: scenes without a ground only")
+    frame = prepare(scene)
+    facets = frame.facets
+    seen = facets.two_sided | (facets.normal @ frame.view.eye > 1e-12)
+    facets = facets.take(seen)
+    rgb = frame.palettes[facets.palette, facets.index].astype(float)
+    width, height = scene.canvas.width * scale, scene.canvas.height * scale
+    screen = frame.view.project(facets.corners) * scale
+    depth = frame.view.depth(facets.corners)
+    opacity = np.array([s.opacity for s in scene.shapes])[facets.shape]
+    solid = np.flatnonzero(opacity == 1)
+    winner, near = zbuffer(screen[solid], depth[solid], width, height, factor, with_depth=True)
+    background = np.array([int(css_color(scene.canvas.background)[i:i + 2], 16) for i in (1, 3, 5)], float)
+    colour = np.where((winner >= 0)[..., None], rgb[solid][np.maximum(winner, 0)], background)
+    means = [(-depth[facets.shape == k].mean(), k) for k in np.unique(facets.shape[opacity < 1])]
+    for _, k in sorted(means):
+        alpha = scene.shapes[k].opacity
+        mine = np.flatnonzero(facets.shape == k)
+        found, there = zbuffer(screen[mine], depth[mine], width, height, factor, with_depth=True)
+        shown = (found >= 0) & (there < near)
+        colour = np.where(shown[..., None], alpha * rgb[mine][np.maximum(found, 0)] + (1 - alpha) * colour, colour)
+    blocks = colour.reshape(height, factor, width, factor, 3)
+    low, high = blocks.min(axis=(1, 3)), blocks.max(axis=(1, 3))
+    pad_low = np.pad(low, ((1, 1), (1, 1), (0, 0)), constant_values=-1.0)
+    pad_high = np.pad(high, ((1, 1), (1, 1), (0, 0)), constant_values=999.0)
+    spread = np.zeros((height, width))
+    for dy in range(3):
+        for dx in range(3):
+            spread = np.maximum(spread, np.max(pad_high[dy:dy + height, dx:dx + width] - low, axis=-1))
+            spread = np.maximum(spread, np.max(high - pad_low[dy:dy + height, dx:dx + width], axis=-1))
+    return blocks[:, 0, :, 0], spread <= 0.5
+
+
+def wrong_pixels_blended(scene, scale=1, factor=4, levels=3):
+    """``(wrong, checked)``: pixels of the cairosvg raster more than ``levels`` off the
+    colour :func:`blended_zbuffer` expects, among those it checks.
+
+    Pixels on an edge between facets of one colour are checked too (unlike
+    :func:`wrong_pixels_against_zbuffer`); cairosvg leaves up to 3 levels of
+    conflation on some of them where the two facets are drawn in different
+    paths (measured: a one-colour 24 x 12 torus alone, 160 x 128, has 87
+    pixels more than 2 levels off and none more than 3), hence 3 levels.
+    """
+    expected, checked = blended_zbuffer(scene, scale, factor)
+    raster = rasterize(render(scene), scale=scale)[..., :3].astype(float)
+    wrong = checked & np.any(np.abs(raster - expected) > levels, axis=-1)
     return int(wrong.sum()), int(checked.sum())
