@@ -223,3 +223,13 @@ def test_bad_values_from_python_name_the_bare_key():
     assert info.value.key == "shape[0].values" and "12 (one per facet)" in info.value.message
     with pytest.raises(SceneError, match="tolerance"):
         sf.sphere(color_by="values", values=[1.0], tolerance=0.5)
+
+
+def test_the_exact_reference_declines_what_it_cannot_trace():
+    """svgfacets.reference traces ramp shading on the canvas: colour by value, translucency
+    and a colour bar are refused (svgfacets bench then leaves those gallery rows without errors)."""
+    from svgfacets.measure.reference import reference
+    for scene in (plane_scene(color_by="x"), plane_scene(opacity=0.5),
+                  plane_scene(color_by="x").replace(colorbar=sf.Colorbar())):
+        with pytest.raises(NotImplementedError):
+            reference(scene)

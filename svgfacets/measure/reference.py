@@ -156,12 +156,15 @@ def reference(scene, scale: float = 1, samples: int = 1, chunk: int = CHUNK) -> 
     Raises
     ------
     NotImplementedError
-        For a shape kind other than sphere, torus, surface and revolution, or
-        a wireframe shape.
+        For a shape kind other than sphere, torus, surface and revolution, a
+        wireframe shape, a shape coloured by value or translucent, or a
+        scene with a colour bar (the picture is the canvas alone).
     """
     samples = int(samples)
     if samples < 1:
         raise ValueError(f"samples must be >= 1, got {samples}")
+    if getattr(scene, "colorbar", None) is not None:
+        raise NotImplementedError("reference: a scene with a colour bar is not supported (the picture is the canvas)")
     if not (scale > 0 and math.isfinite(scale)):
         raise ValueError(f"scale must be a positive number, got {scale}")
     # The render's own camera: fitted to the facets it would draw (shapes
@@ -303,6 +306,9 @@ def _inside_polygon(points, corners):
 def _tracer(shape, size, pixels_per_unit):
     if shape.style != "shaded":
         raise NotImplementedError(f"reference: the {shape.style} style of a {shape.kind} is not supported")
+    if shape.color_by is not None or shape.opacity < 1:
+        raise NotImplementedError(f"reference: a {shape.kind} coloured by value or translucent is not supported "
+                                  "(its ramp's shading only)")
     kinds = {shapes.Sphere: _Sphere, shapes.Torus: _Torus, shapes.Surface: _Surface,
              shapes.Revolution: _Revolution}
     cls = kinds.get(type(shape))
