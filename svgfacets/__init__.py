@@ -11,7 +11,7 @@ from .elements import Axes, Label, Line, Point, curve, label, line, point
 from .figures import Figure, figure
 from .frame import Frame, prepare
 from .render import Stats, render
-from .scene import Animation, Camera, Canvas, Ground, Light, Scene, load_scene, seed_scene
+from .scene import Animation, Camera, Canvas, Colorbar, Ground, Light, Scene, load_scene, seed_scene
 from .shapes import (Bezier, Box, Grid, Lampshade, Mesh, Parametric, Pyramids, Revolution, Revolve, Sphere,
                      Surface, Torus, bezier, box, grid, lampshade, mesh, parametric, pyramids, revolution, revolve,
                      sphere, surface, teapot, torus)
@@ -30,7 +30,7 @@ def __getattr__(name):
 
 
 __all__ = [
-    "Animation", "Axes", "Bezier", "Box", "Camera", "Canvas", "Figure", "Frame", "Grid", "Ground",
+    "Animation", "Axes", "Bezier", "Box", "Camera", "Canvas", "Colorbar", "Figure", "Frame", "Grid", "Ground",
     "Label", "Lampshade", "Light", "Line", "Mesh", "Parametric", "Point", "Pyramids", "Revolution",
     "Revolve", "Scene", "SceneError", "Sphere", "Stats", "Surface", "Torus", "bezier", "box", "compare",
     "curve", "figure", "grid", "label", "lampshade", "line", "load_scene", "mesh", "parametric", "point",

@@ -22,14 +22,20 @@ SUFFIXES = (".npy", ".csv")
 
 
 def read_grid(path, key: str = "data", shown: str | None = None) -> np.ndarray:
-    """A 2D ``float64`` array from a ``.npy`` or ``.csv`` file.
+    """A 2D ``float64`` array from a ``.npy`` or ``.csv`` file (:func:`read_array`)."""
+    return read_array(path, key, shown, dims=(2,))
+
+
+def read_array(path, key: str = "data", shown: str | None = None, dims: tuple = (2,)) -> np.ndarray:
+    """A ``float64`` array of one of ``dims`` dimensions from a ``.npy`` or ``.csv`` file.
 
     Values are as stored (NaN and infinities included: the shape that
     uses them judges them). Raises :class:`SceneError` at ``key`` for a
     missing or unreadable file, another suffix, a file numpy cannot read
     without pickle, a bad csv cell or ragged rows, values that are not
-    numbers, or an array that is not 2D; messages name the file as
-    ``shown`` (default: the path).
+    numbers, or an array of other dimensions; messages name the file as
+    ``shown`` (default: the path). A one-row or one-column ``.csv`` is 1D
+    where ``dims`` allows it.
     """
     path = Path(path)
     name = shown or str(path)
@@ -55,8 +61,11 @@ def read_grid(path, key: str = "data", shown: str | None = None) -> np.ndarray:
         raise SceneError(key, f"{name} holds {type(array).__name__}, not one array")
     if array.dtype.kind not in "iuf":
         raise SceneError(key, f"{name} holds {array.dtype} values; they must be numbers (integers or floats)")
-    if array.ndim != 2:
-        raise SceneError(key, f"{name} holds a {array.ndim}D array of shape {array.shape}; it must be 2D (rows x columns)")
+    if array.ndim == 2 and 1 in dims and 1 in array.shape and suffix == ".csv":
+        array = array.ravel()
+    if array.ndim not in dims:
+        wanted = " or ".join(f"{d}D" for d in dims) + (" (rows x columns)" if 2 in dims else "")
+        raise SceneError(key, f"{name} holds a {array.ndim}D array of shape {array.shape}; it must be {wanted}")
     if array.size == 0:
         raise SceneError(key, f"{name} holds no numbers")
     return array.astype(np.float64)

@@ -18,11 +18,11 @@ value is derived twice.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .colors import hex_table
+from .coloring import color, hex_tables
 from .facets import Facets, tessellate
 from .geometry import RELATIVE_TOLERANCE, unit_normals
 from .lighting import clamped, shade
@@ -58,9 +58,13 @@ class Frame:
         written as integers in a viewBox scaled by it.
     size : float
         The largest shape's extent, the scale of every relative tolerance.
-    palettes : (shapes, 256, 3) uint8
-        Each shape's colour per ramp index.
-    tables : (shapes, 256) str
+    palettes : (rows, 256, 3) uint8
+        The colour tables: a facet's colour is ``palettes[facet.palette,
+        facet.index]``. One row per shape coloured by its ramp (row = shape
+        when no shape is coloured by value), or by value unlit (its
+        colormap), and one per level used by a shape coloured by value lit
+        (:mod:`svgfacets.coloring`).
+    tables : (rows, 256) str
         The same as ``'#rrggbb'``, formatted once.
     wire : (shapes,) bool
         Shapes drawn as wireframes.
@@ -70,6 +74,8 @@ class Frame:
         Facets tessellated, and of those the zero-area ones left out.
     clipped : int
         Perspective: facets with no part (of nonzero area) in front of the near plane.
+    ranges : (shapes, 2) float
+        Each shape's ``[low, high]`` of colour by value (NaN for the others).
     """
 
     scene: object
@@ -86,6 +92,7 @@ class Frame:
     made: int
     dropped: int
     clipped: int = 0
+    ranges: np.ndarray | None = None
 
     @property
     def tolerance(self) -> float:
@@ -111,20 +118,22 @@ def prepare(scene) -> Frame:
     # Each shape's rule for facets turned away from the light (unlit = "auto").
     clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[world.shape]
     world = world.replace(normal=normal, index=shade(normal, scene.light, view.eye_directions(world.corners), clamp))
+    palette, index, palettes, ranges = color(scene, world)
+    world = world.replace(palette=palette, index=index)
     facets = in_view(world, away, view, size)
     ground = None
     if scene.ground is not None:
         polygon, kept = view.in_view(scene.ground.polygon()[None])
         ground = polygon[0] if kept[0] else None
     precision = 1 if scene.canvas.precision is None else scene.canvas.precision
-    palettes = np.stack([s.palette(scene.light) for s in scene.shapes]) if scene.shapes else np.zeros((0, 256, 3), np.uint8)
     shapes = scene.shapes
     return Frame(
         scene=scene, facets=facets, world=world, ground=ground, view=view, units=10 ** precision, size=size,
-        palettes=palettes, tables=np.stack([hex_table(p) for p in palettes]) if shapes else None,
+        palettes=palettes, tables=hex_tables(palettes) if shapes else None,
         wire=np.array([s.style == "wireframe" for s in shapes], dtype=bool),
         convex=len(shapes) == 1 and shapes[0].convex and shapes[0].closed,
-        made=len(world) + dropped, dropped=dropped, clipped=len(world) - len(facets))
+        made=len(world) + dropped, dropped=dropped, clipped=len(world) - len(facets),
+        ranges=ranges)
 
 
 def in_view(world: Facets, away: np.ndarray, view: View, size: float) -> Facets:
@@ -142,6 +151,20 @@ def in_view(world: Facets, away: np.ndarray, view: View, size: float) -> Facets:
     facets = world.take(kept).replace(corners=corners, normal=normal)
     solid = areas > (RELATIVE_TOLERANCE * size) ** 2
     return facets if solid.all() else facets.take(solid)
+
+
+def keeping(frame: Frame, shapes: np.ndarray) -> Frame:
+    """The frame with only the facets of the shapes marked in ``shapes (shapes,) bool``.
+
+    Shape indices, colour tables and the view stay the frame's; ``convex``
+    is that of the shapes kept.
+    """
+    kept = np.flatnonzero(shapes)
+    only = frame.scene.shapes[kept[0]] if len(kept) == 1 else None
+    facets = frame.facets.take(shapes[frame.facets.shape])
+    world = facets if frame.world is frame.facets else frame.world.take(shapes[frame.world.shape])
+    return replace(frame, facets=facets, world=world,
+                   convex=only is not None and only.convex and only.closed)
 
 
 def snap(screen: np.ndarray, units: int) -> np.ndarray:

@@ -17,7 +17,8 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colors, datafile, grids, meshfile, meshtools, teapot_data
+from . import colormaps, colors, datafile, grids, meshfile, meshtools, teapot_data, values as value_data
+from .colormaps import COLOR_BY, Colormap
 from .colors import Color, Ramp
 from .elements import AUTO, HIDDEN, LineColor, Px
 from .expression import as_function, evaluate_finite
@@ -37,10 +38,25 @@ EDGES = ("none", "outline", "creases", "all")
 Formula = Annotated[str, Meaning("a formula: numbers, the variables, the params, pi, e, + - * / **, "
                                  "parentheses and exp sin cos tan sqrt log abs arctan2 hypot minimum maximum")]
 
+#: Values to colour a shape by: numbers, rows of numbers, or a file of them.
+Values = Annotated[tuple[float, ...] | tuple[tuple[float, ...], ...] | str,
+                   Meaning("one number per vertex (mesh, surface) or per facet, as a list, rows of a grid, "
+                           "or a .npy or .csv file relative to the scene file")] | np.ndarray
+
 
 @dataclass(frozen=True)
 class Shape:
-    """Fields common to every shape: colour ramp, style and rotation."""
+    """Fields common to every shape: colour ramp, style and rotation, colour by value, opacity.
+
+    ``color_by`` (``"x"``, ``"y"``, ``"z"`` or ``"values"``) colours the
+    shape by a value instead of its ramp: each facet takes the ``colormap``
+    entry of its value over ``range`` (the data's by default), shaded by the
+    lighting when ``lit`` (:mod:`svgfacets.colormaps`). A facet's value is
+    the mean of its distinct corners' coordinate, or of the ``values`` of its
+    vertices, or its own value when ``values`` has one per facet.
+    ``opacity`` below 1 draws the shape's front surface as a translucent
+    group over what lies behind it (:mod:`svgfacets.translucency`).
+    """
 
     center: Vec3 = (0.0, 0.0, 0.0)
     ramp: Ramp = "red"
@@ -53,8 +69,15 @@ class Shape:
     edges_color: LineColor = AUTO
     edges_width: Px = 1.0
     crease: Annotated[float, Bounds(0, 180)] = 30.0
+    color_by: Literal[COLOR_BY] | None = None
+    values: Values | None = None
+    colormap: Colormap = "viridis"
+    range: Vec2 | None = None
+    lit: bool = False
+    opacity: Annotated[float, Bounds(0, 1)] = 1.0
 
     closed = True   # back faces can be culled
+    value_holes = False     # NaN accepted in values where no facet uses them (a grid's holes)
     convex = True   # visible facets never overlap each other in projection
     auto_unlit = "background"   # the rule unlit = "auto" takes (svgfacets.lighting.clamped)
 
@@ -85,6 +108,95 @@ class Shape:
             tuple(s) if isinstance(s, list) else s for s in self.ramp)
         self._set("ramp", ramp)
         colors.ramp(ramp)  # validates
+        self._check_coloring()
+
+    def _check_coloring(self):
+        """The colour-by-value and opacity fields; ``values`` is checked against the
+        facet and vertex counts by :meth:`check_values`, once the shape's own fields are."""
+        self._set("opacity", checked(self, "opacity"))
+        boolean(self.lit, "lit")
+        if not isinstance(self.colormap, (str, list, tuple)):
+            raise SceneError("colormap", f"must be a colormap name or a list of colour stops, got {self.colormap!r}")
+        colormap = self.colormap if isinstance(self.colormap, str) else tuple(
+            tuple(s) if isinstance(s, list) else s for s in self.colormap)
+        self._set("colormap", colormap)
+        colormaps.colormap(colormap)        # validates
+        if self.range is not None:
+            low, high = vector(self.range, "range", 2)
+            if not high > low:
+                raise SceneError("range", f"must be [low, high] with low < high, got [{low:g}, {high:g}]")
+            self._set("range", (low, high))
+        if self.color_by is not None:
+            choice(self.color_by, "color_by", COLOR_BY)
+            if self.style == "wireframe":
+                raise SceneError("color_by", "needs style = 'shaded' (a wireframe is drawn in its ramp's colour)")
+        if self.opacity < 1 and self.style == "wireframe":
+            raise SceneError("opacity", "must be 1 for a wireframe (only shaded shapes can be translucent)")
+        if self.values is None:
+            self._set("_values", None)
+            if self.color_by == "values":
+                raise SceneError("values", "is missing: color_by = 'values' needs one value per vertex or facet")
+            return
+        if self.color_by != "values":
+            raise SceneError("values", f"needs color_by = 'values', got color_by = {self.color_by!r}")
+        if self.tolerance is not None or self.shading_tolerance is not None:
+            raise SceneError("values", "cannot be given with tolerance or shading_tolerance "
+                                       "(the tolerance chooses the facet count the values must match)")
+        array = value_data.as_values(self.values, "values", holes=self.value_holes)
+        self._set("_values", array)
+        self._set("values", tuple(array.tolist()) if array.ndim == 1 else tuple(map(tuple, array.tolist())))
+
+    def vertex_count(self) -> int | None:
+        """How many vertices ``values`` may give one value each (``None``: values per facet only)."""
+        return None
+
+    def value_facet_count(self) -> int:
+        """How many values ``values`` has with one per facet (a mesh: per face)."""
+        return self.facet_count()
+
+    def check_values(self, facets: int | None = None, vertices: int | None = None) -> None:
+        """Refuse ``values`` of the wrong length: one per facet, or one per vertex where the shape
+        has them (``facets`` and ``vertices``: those counts, when not yet the shape's own)."""
+        if self._values is None:
+            return
+        facets = self.value_facet_count() if facets is None else facets
+        vertices = self.vertex_count() if vertices is None else vertices
+        count = self._values.size
+        if self._values.ndim == 1 and count in (facets, vertices):
+            return
+        if self._values.ndim == 2 and count in (facets, vertices):
+            raise SceneError("values", f"must be a flat list of {count} numbers for a {self.kind} "
+                                       f"(rows are for a surface's grid), got rows of shape {self._values.shape}")
+        each = f"{facets:,} (one per facet)" + ("" if vertices is None else f" or {vertices:,} (one per vertex)")
+        raise SceneError("values", f"must have {each} numbers, got {count:,}")
+
+    def facet_values(self, corners: np.ndarray) -> np.ndarray | None:
+        """``(n,) float``: the value of each facet ``corners()`` made, or ``None`` without ``color_by``."""
+        if self.color_by is None:
+            return None
+        if self.color_by != "values":
+            return value_data.corner_means(corners, "xyz".index(self.color_by))
+        if self._values.size != self.vertex_count():
+            return self._facet_order(self._values).astype(np.float64)
+        return value_data.facet_means(self._vertex_order(self._values), self.facet_vertices())
+
+    def data_range(self) -> tuple[float, float] | None:
+        """The ``values`` given: ``(min, max)`` (``None`` for x, y, z, measured on the facets)."""
+        if self._values is None:
+            return None
+        return float(np.nanmin(self._values)), float(np.nanmax(self._values))
+
+    def _facet_order(self, values: np.ndarray) -> np.ndarray:
+        """Per-facet values in the order of ``corners()``."""
+        return values.ravel()
+
+    def _vertex_order(self, values: np.ndarray) -> np.ndarray:
+        """Per-vertex values in the numbering of :meth:`facet_vertices`."""
+        return values.ravel()
+
+    def facet_vertices(self) -> np.ndarray:
+        """``(n, 4) int``: each facet's vertex indices (shapes with :meth:`vertex_count`)."""
+        raise NotImplementedError  # pragma: no cover
 
     def _set(self, name, value):
         object.__setattr__(self, name, value)
@@ -535,24 +647,43 @@ class Mesh(Shape):
         if not (isinstance(self.closed, bool) or self.closed == "auto"):
             raise SceneError("closed", f"must be true, false or \"auto\", got {self.closed!r}")
         check_budget("faces", len(lengths))
+        self.check_values(facets=len(lengths), vertices=len(vertices))
+        given = len(vertices)
         flipped = 0
         if self.closed == "auto":
-            vertices, flat, lengths = meshtools.merge_vertices(vertices, flat, lengths)
+            vertices, flat, lengths, kept, alive = meshtools.merge_vertices(vertices, flat, lengths, details=True)
             if not len(lengths):
                 raise SceneError("faces", "every face has fewer than 3 distinct corners")
             closed, flat, flipped = meshtools.orient(vertices, flat, lengths)
             self._set("closed", closed)
-        pieces, split = meshtools.pieces(vertices, flat, lengths)
+            if self._values is not None:        # the values follow the merged vertices, or the faces kept
+                values = self._values[kept] if self._values.size == given else self._values[alive]
+                self._set("_values", values)
+                self._set("values", tuple(values.tolist()))
+        pieces, split, owner = meshtools.pieces(vertices, flat, lengths, owners=True)
         check_budget("faces", len(pieces))
         self._set("vertices", tuple(zip(*vertices.T.tolist())))
         self._set("faces", meshtools.to_tuples(flat, lengths))
         self._set("_points", vertices)
         self._set("_pieces", pieces)
+        self._set("_piece_face", owner)
         self._set("split_faces", split)
         self._set("flipped_faces", flipped)
 
     def facet_count(self) -> int:
         return len(self._pieces)
+
+    def vertex_count(self) -> int:
+        return len(self._points)
+
+    def value_facet_count(self) -> int:
+        return len(self.faces)
+
+    def facet_vertices(self) -> np.ndarray:
+        return self._pieces
+
+    def _facet_order(self, values):
+        return values[self._piece_face]
 
     def extent(self) -> float:
         return float(np.abs(self._points).max())
@@ -686,6 +817,33 @@ class Surface(Shape):
 
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
+
+    # Values on the grid, as numpy's meshgrid and matplotlib's plot_surface lay
+    # them out: row j is y_j, column i is x_i; (ny + 1, nx + 1) at the
+    # vertices, (ny, nx) per cell; a flat list is those rows one after another.
+
+    def vertex_count(self) -> int:
+        return (self.resolution[0] + 1) * (self.resolution[1] + 1)
+
+    def check_values(self, facets=None, vertices=None) -> None:
+        nx, ny = self.resolution
+        if self._values is not None and self._values.ndim == 2:
+            if self._values.shape not in ((ny + 1, nx + 1), (ny, nx)):
+                raise SceneError("values", f"must be rows of shape ({ny + 1}, {nx + 1}) (one per vertex: "
+                                           f"a row per y, a column per x) or ({ny}, {nx}) (one per cell), "
+                                           f"got {self._values.shape}")
+            return
+        super().check_values(facets, vertices)
+
+    def facet_vertices(self) -> np.ndarray:
+        nx, ny = self.resolution
+        i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")     # the facets' order: x major
+        corner = (j * (nx + 1) + i).ravel()
+        return np.stack([corner, corner + 1, corner + nx + 2, corner + nx + 1], axis=1)
+
+    def _facet_order(self, values):
+        nx, ny = self.resolution
+        return values.reshape(ny, nx).T.ravel()
 
     def for_zoom(self, zoom, light):
         if self.tolerance is None:
@@ -866,8 +1024,62 @@ def _extent(points: np.ndarray) -> float:
     return float(np.abs(finite).max()) or 1.0
 
 
+class _OnGrid:
+    """``values`` on a vertex grid (grid, parametric and Bezier surfaces): one per
+    vertex of the grid or one per cell, as laid out by :meth:`_layout`; a cell cut
+    into two triangles gives both its value. NaN is accepted where no facet uses
+    it (at a hole), refused elsewhere."""
+
+    value_holes = True
+
+    def _layout(self, values: np.ndarray) -> np.ndarray:
+        """Values as the user lays them out -> ``(p, m, n)`` or ``(p, m - 1, n - 1)`` of ``_points``."""
+        p, m, n, _ = self._points.shape
+        return values.reshape(p, m, n) if values.size == p * m * n else values.reshape(p, m - 1, n - 1)
+
+    def _shapes(self) -> tuple[tuple, tuple]:
+        """The 2D layouts accepted: one value per vertex, one per cell (``None``: flat lists only)."""
+        return None, None
+
+    def vertex_count(self) -> int:
+        p, m, n, _ = self._points.shape
+        return p * m * n
+
+    def value_facet_count(self) -> int:
+        p, m, n, _ = self._points.shape
+        return p * (m - 1) * (n - 1)
+
+    def facet_vertices(self) -> np.ndarray:
+        return self._pieces
+
+    def check_values(self, facets=None, vertices=None) -> None:
+        if self._values is not None and self._values.ndim == 2:
+            each, cell = self._shapes()
+            if each is None:
+                raise SceneError("values", f"must be a flat list for a {self.kind} ({self.vertex_count():,} per "
+                                           f"vertex or {self.value_facet_count():,} per cell, patch by patch), "
+                                           f"got rows of shape {self._values.shape}")
+            if self._values.shape not in (each, cell):
+                raise SceneError("values", f"must be rows of shape {each} (one per vertex) or {cell} (one per "
+                                           f"cell), got {self._values.shape}")
+        else:
+            Shape.check_values(self, facets, vertices)
+        if self._values is not None and np.isnan(self.facet_values(None)).any():
+            raise SceneError("values", "is nan where the surface is drawn (nan is only for its holes)")
+
+    def _vertex_order(self, values):
+        return self._layout(values).ravel()
+
+    def _facet_order(self, values):
+        p, m, n, _ = self._points.shape
+        k = self._pieces
+        i, j = (k // n) % m, k % n          # a cell's pieces touch its corner (i, j) row and column, no lower
+        cell = (k[:, 0] // (m * n)) * (m - 1) * (n - 1) + i.min(axis=1) * (n - 1) + j.min(axis=1)
+        return self._layout(values).ravel()[cell]
+
+
 @dataclass(frozen=True)
-class Grid(Shape):
+class Grid(_OnGrid, Shape):
     """A surface from data: heights ``z`` on a grid, two-sided; ``z[i][j]`` lies at ``(x[j], y[i])``.
 
     The convention of ``numpy.meshgrid(x, y)`` (its default indexing) and of
@@ -917,6 +1129,15 @@ class Grid(Shape):
                 self._set(name, tuple(float(v) for v in value))
         _grid_pieces(self, points, "z")
 
+    def _shapes(self):
+        rows, columns = len(self.z), len(self.z[0])
+        return (rows, columns), (rows - 1, columns - 1)
+
+    def _layout(self, values):
+        _, m, n, _ = self._points.shape          # m columns of z (x), n rows (y)
+        rows = values.reshape((n, m) if values.size == m * n else (n - 1, m - 1))
+        return rows.T[None]
+
     def facet_count(self) -> int:
         return len(self._pieces)
 
@@ -947,7 +1168,7 @@ def _span(value, key: str, params: dict) -> tuple[float, float]:
 
 
 @dataclass(frozen=True)
-class Parametric(Shape):
+class Parametric(_OnGrid, Shape):
     """A parametric surface ``(x(u, v), y(u, v), z(u, v))`` over ``u`` and ``v`` ranges, two-sided.
 
     ``x``, ``y`` and ``z`` are formulas of ``u``, ``v`` and the ``params``
@@ -989,6 +1210,10 @@ class Parametric(Shape):
         u, v = np.meshgrid(np.linspace(*spans[0], nu + 1), np.linspace(*spans[1], nv + 1), indexing="ij")
         points = np.stack([evaluate_finite(f, name, u=u, v=v) for f, name in zip(functions, "xyz")], axis=-1)
         _grid_pieces(self, points[None], "resolution")
+
+    def _shapes(self):
+        nu, nv = self.resolution
+        return (nu + 1, nv + 1), (nu, nv)
 
     def facet_count(self) -> int:
         return len(self._pieces)
@@ -1038,7 +1263,7 @@ def _control_points(patches, vertices) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Bezier(Shape):
+class Bezier(_OnGrid, Shape):
     """Bicubic Bezier patches, two-sided, each cut into ``resolution = [nu, nv]`` cells.
 
     ``patches``: each 16 ``[x, y, z]`` control points, or, with

@@ -29,11 +29,11 @@ PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids",
-             "datafile", "teapot_data"},
+             "datafile", "teapot_data", "colormaps", "colormap_tables", "values"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
                  "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
-                 "figures"},
+                 "figures", "coloring", "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
 }
