@@ -234,3 +234,42 @@ def test_the_exact_reference_declines_what_it_cannot_trace():
                   plane_scene(color_by="x").replace(colorbar=sf.Colorbar())):
         with pytest.raises(NotImplementedError):
             reference(scene)
+
+
+def test_colour_by_value_in_perspective_matches_the_rays_from_the_eye():
+    """Two shapes coloured by value (so colour rows are not shape numbers) in perspective, against
+    the perspective z-buffer, whose colours come from the world facets' rows."""
+    from svgfacets.measure.oracle import wrong_pixels_against_zbuffer
+    scene = sf.Scene([sf.torus(steps=(24, 12), color_by="z", colormap="magma"),
+                      sf.sphere(radius=0.55, meridians=24, parallels=12, center=(0, 0, 0.3), color_by="x", lit=True)],
+                     camera=sf.Camera(projection="perspective", distance=6), canvas=sf.Canvas(width=200, height=160))
+    wrong, checked = wrong_pixels_against_zbuffer(scene)
+    assert wrong == 0 and checked > 3000
+
+
+def test_grid_values_per_vertex_and_per_cell_in_the_layout_of_z():
+    """A grid's values as z is laid out (rows of y): per vertex, each facet gets its distinct corners'
+    mean; per cell, the cell's own value, both triangles of a cut cell too; NaN only at holes."""
+    x, y = np.linspace(0, 6, 7), np.linspace(0, 4, 5)
+    z = 0.1 * np.outer(y ** 2, np.sin(x))                       # bent cells: they are cut in two
+    z[2, 3] = np.nan                                             # a hole: the 4 cells around it
+    per_vertex = np.add.outer(10 * y, x)                         # value 10 y + x at (x, y)
+    per_vertex[2, 3] = np.nan                                    # allowed at the hole
+    grid = sf.grid(z=z, x=x, y=y, color_by="values", values=per_vertex)
+    sf.Scene([grid])
+    assert grid.split_cells > 10
+    corners = grid.corners()
+    values = grid.facet_values(corners)
+    distinct = [np.unique(c, axis=0) for c in corners]
+    expected = [np.mean(10 * c[:, 1] + c[:, 0]) for c in distinct]
+    assert len(values) == grid.facet_count() and np.allclose(values, expected)
+    cell = np.add.outer(10 * np.arange(4), np.arange(6)).astype(float)   # cell (i, j) spans y[i..i+1], x[j..j+1]
+    by_cell = sf.grid(z=z, x=x, y=y, color_by="values", values=cell)
+    low = np.array([c.min(axis=0) for c in corners])
+    assert np.array_equal(by_cell.facet_values(corners), 10 * low[:, 1] + low[:, 0])
+    bad = per_vertex.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(SceneError, match=r"values: is nan where the surface is drawn"):
+        sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=bad)])
+    with pytest.raises(SceneError, match=r"values: must be rows of shape \(5, 7\) \(one per vertex\) or \(4, 6\)"):
+        sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=np.ones((7, 5)))])

@@ -104,3 +104,9 @@ def test_a_translucent_shape_casts_no_shadow():
 def _fields(shape):
     from dataclasses import fields
     return {f.name: getattr(shape, f.name) for f in fields(shape)}
+
+
+def test_a_translucent_sphere_in_perspective_matches_the_oracle():
+    scene = torus_and_sphere(flat=True, camera=sf.Camera(projection="perspective", distance=6))
+    wrong, checked = wrong_pixels_blended(scene)
+    assert wrong == 0 and checked > 15000

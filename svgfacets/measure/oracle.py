@@ -161,7 +161,7 @@ def perspective_zbuffer(frame, width, height, factor=4):
     facing = np.einsum("ij,ij->i", world.normal, point - world.corners.mean(axis=1))
     keep = world.two_sided | (facing > 0)
     corners, normals = world.corners[keep], world.normal[keep]
-    rgb = frame.palettes[world.shape[keep], world.index[keep]]
+    rgb = frame.palettes[world.palette[keep], world.index[keep]]
     ground = -1
     if frame.scene.ground is not None:
         polygon = pad_corners(frame.scene.ground.polygon(), max(corners.shape[1], len(frame.scene.ground.corners)))
