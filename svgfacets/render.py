@@ -60,8 +60,12 @@ def render(scene, path=None, *, stats: Stats | None = None, scale: float = 1.0) 
         arrangement = arrange(frame)
         picture = compose(frame, arrangement, shadow, stats)
     picture.colorbar = colorbar(frame.scene, frame.ranges)
-    drawn_over = overlay(frame)
-    picture.marks, picture.captions = drawn_over.marks, drawn_over.captions
+    if picture.overlays and (scene.marks or any(s.edges != "none" for s in scene.shapes)):
+        beneath, above = translucency.through(frame, overlay)
+        picture.beneath = beneath.marks, beneath.captions
+    else:
+        above = overlay(frame)
+    picture.marks, picture.captions = above.marks, above.captions
     text = XML_HEADER + svg.to_svg(picture)
     if path is not None:
         write_output(text, path, scale=scale)

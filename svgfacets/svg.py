@@ -141,6 +141,8 @@ class Picture:
     # out of repr (and so of the hash of figures without them).
     overlays: list = field(default_factory=list, repr=False)
     colorbar: object = field(default=None, repr=False)
+    # (marks, captions) drawn before the translucent groups: lines seen through them.
+    beneath: tuple = field(default=((), ()), repr=False)
 
 
 def to_svg(picture: Picture) -> str:
@@ -170,20 +172,21 @@ def to_svg(picture: Picture) -> str:
         _facets(drawing, layers, silhouette, s, prefix, "" if slot == len(picture.groups) - 1 else f"-{slot}")
     if picture.ground_slot >= len(picture.groups):
         _ground(drawing, picture, prefix)
+    _overlay(drawing, *picture.beneath, s)
     for number, (layers, silhouette, opacity) in enumerate(picture.overlays):
         group = drawing.add(drawing.g(opacity=number_text(opacity, 4)))
         _facets(drawing, layers, silhouette, s, prefix, f"-translucent-{number}", group)
-    _overlay(drawing, picture, s)
+    _overlay(drawing, picture.marks, picture.captions, s)
     if picture.colorbar:
         _colorbar(drawing, picture.colorbar, s)
     return drawing.tostring()
 
 
-def _overlay(drawing, picture: Picture, s: int) -> None:
-    """Lines, markers and text over everything, each with its paint as attributes."""
-    if picture.marks:
+def _overlay(drawing, marks, captions, s: int) -> None:
+    """Lines, markers and text over what is drawn so far, each with its paint as attributes."""
+    if marks:
         group = drawing.add(drawing.g(stroke_linecap="round", stroke_linejoin="round"))
-        for mark in picture.marks:
+        for mark in marks:
             attributes = {"fill": "none", "stroke": mark.color, "stroke_width": number_text(mark.width * s)} \
                 if mark.width is not None else {"fill": mark.color}
             if mark.dash:
@@ -192,7 +195,7 @@ def _overlay(drawing, picture: Picture, s: int) -> None:
             if mark.opacity != 1.0:
                 attributes["opacity"] = number_text(mark.opacity)
             group.add(drawing.path(d=mark.d, **attributes))
-    for caption in picture.captions:
+    for caption in captions:
         attributes = {"font_size": number_text(caption.size * s), "font_family": caption.font,
                       "fill": caption.color}
         if caption.anchor != "start":
@@ -212,6 +215,8 @@ def figure_prefix(picture: Picture) -> str:
     drawn = repr((picture, UNDERLAY_WIDTH) + extras)
     if picture.marks or picture.captions:
         drawn += repr((picture.marks, picture.captions))
+    if any(picture.beneath):
+        drawn += repr(picture.beneath)
     digest = hashlib.sha256(drawn.encode("utf-8")).hexdigest()
     return f"sf{digest[:8]}-"
 

@@ -15,6 +15,13 @@ What the picture shows, with ``opacity`` below 1 on some shapes:
    bands, with its own underlay, so no seam shows inside it; the group is
    composited once: colour ``a * shape + (1 - a) * behind``.
 
+Lines, points and labels (:mod:`svgfacets.strokes`) show through
+translucent shapes: they are drawn twice, as seen among the opaque shapes
+alone (before the groups, so that a translucent shape in front tints
+them), and where nothing at all hides them (after the groups, in front);
+a translucent shape's own edges are drawn once, after, in their hidden
+style where hidden.
+
 Where two translucent shapes overlap on screen, the one drawn later (the
 nearer by mean depth) is composited over the other, which is right
 wherever it is also the nearer at that point (shapes apart in depth).
@@ -27,6 +34,9 @@ group at its own colour leaves the picture as it was (``a O + (1 - a) O``).
 """
 
 from __future__ import annotations
+
+import copy
+from dataclasses import replace
 
 import numpy as np
 
@@ -54,6 +64,34 @@ def translucent_shapes(frame: Frame) -> list[int]:
 def opaque(frame: Frame) -> Frame:
     """The frame without its translucent shapes."""
     return keeping(frame, np.array([s.opacity == 1 for s in frame.scene.shapes], dtype=bool))
+
+
+def through(frame: Frame, overlay) -> tuple:
+    """``(beneath, above)``: what ``overlay(frame)`` (:func:`svgfacets.strokes.overlay`) draws
+    beneath the translucent groups and above them.
+
+    Beneath: the lines, points and labels as seen among the opaque shapes,
+    hidden parts in their style. Above: only what no shape hides (hidden
+    parts left out), and the translucent shapes' edges in their style; a
+    label drawn above is not drawn beneath too.
+    """
+    scene = frame.scene
+    beneath = overlay(opaque(frame))
+    marks = tuple(_omitting(m, "hidden") if hasattr(m, "hidden") else m for m in scene.marks)
+    shapes = tuple(_omitting(s, "edges_hidden") if s.opacity == 1 else s for s in scene.shapes)
+    seen = copy.copy(scene)
+    object.__setattr__(seen, "marks", marks)
+    object.__setattr__(seen, "shapes", shapes)
+    above = overlay(replace(frame, scene=seen))
+    beneath.captions = [c for c in beneath.captions if c not in above.captions]
+    return beneath, above
+
+
+def _omitting(item, name: str):
+    """A copy of the frozen ``item`` with its hidden style ``name`` set to ``"omit"``."""
+    item = copy.copy(item)
+    object.__setattr__(item, name, "omit")
+    return item
 
 
 def front_surface(frame: Frame, shape: int, visible, cover, stats):

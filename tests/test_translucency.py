@@ -110,3 +110,34 @@ def test_a_translucent_sphere_in_perspective_matches_the_oracle():
     scene = torus_and_sphere(flat=True, camera=sf.Camera(projection="perspective", distance=6))
     wrong, checked = wrong_pixels_blended(scene)
     assert wrong == 0 and checked > 15000
+
+
+def test_lines_show_through_a_translucent_shape():
+    """A line through a translucent sphere's centre, across the view, shows tinted by the
+    sphere in front of it (a * sphere + (1 - a) * line); a line in front of the sphere keeps its
+    own colour; and a line behind an opaque box stays hidden (as among opaque shapes)."""
+    from helpers import eye_basis
+    camera = sf.Camera()
+    eye, right, up = eye_basis(camera.alpha, camera.azimuth)
+    behind = sf.line([-2 * right, 2 * right], color="#ff0000", width=5)
+    front = sf.line([1.5 * eye - 2 * right + 0.5 * up, 1.5 * eye + 2 * right + 0.5 * up], color="#00c000", width=5)
+    box = sf.box(size=(0.6, 0.6, 0.6), center=tuple(-2.0 * eye + 1.2 * right), ramp=["#000000", "#000000"])
+    blue = ["#2050ff", "#2050ff"]
+    scene = sf.Scene([sf.sphere(radius=1, meridians=32, parallels=16, ramp=blue, opacity=0.5), box,
+                      behind, front, sf.line([-3 * eye + 1.2 * right - 2 * up, -3 * eye + 1.2 * right + 2 * up],
+                                             color="#ff00ff", width=5)],
+                     canvas=sf.Canvas(width=200, height=200, background="#ffffff"))
+    frame = sf.prepare(scene)
+    image = sf.rasterize(sf.render(scene))[..., :3].astype(float)
+
+    def at(point):
+        x, y = frame.view.project(np.asarray(point, float)[None])[0]
+        return image[int(y), int(x)]
+
+    sphere, red, green = np.array([0x20, 0x50, 0xff]), np.array([255, 0, 0]), np.array([0, 0xc0, 0])
+    assert np.abs(at(0.3 * right) - (0.5 * sphere + 0.5 * red)).max() <= 3      # tinted, inside the disc
+    assert np.abs(at(1.6 * right) - red).max() <= 3                               # outside the disc
+    assert np.abs(at(1.5 * eye + 0.3 * right + 0.5 * up) - green).max() <= 3    # in front of the sphere
+    # The opaque box is nearer than the magenta line: it hides it there (beside the red line).
+    assert np.abs(at(1.2 * right + 0.2 * up)).max() <= 3
+    assert np.abs(at(1.2 * right + 1.5 * up) - np.array([255, 0, 255])).max() <= 3
