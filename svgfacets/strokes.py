@@ -67,6 +67,7 @@ class _Strokes:
     smooth: bool                # judged against the smooth surface (curves), or the facets (edges)
     arrow: str = "none"
     world: bool = True          # points in the world (else already in view space: the facets' edges)
+    heads: tuple = (True, True)  # whether the first and last points may carry a head (not clipped off)
 
 
 def overlay(frame) -> Overlay:
@@ -104,7 +105,9 @@ def overlay(frame) -> Overlay:
         a, b = s.points[first], s.points[first + 1]
         if s.world:             # in front of a perspective camera's near plane, into view space
             a, b, kept = frame.view.clip_segments(a, b)
-            first, a, b = first[kept], frame.view.warp(a[kept]), frame.view.warp(b[kept])
+            first, a, b = first[kept], frame.view.warp(a), frame.view.warp(b)     # a, b: the kept ones
+            if s.arrow != "none":       # an end behind the near plane is cut off: no head at the cut
+                s.heads = tuple(bool(v) for v in _in_front(frame.view, s.points[[0, -1]]))
         links.append(np.r_[False, first[1:] == first[:-1] + 1])     # continues the segment before it
         segments.append(np.stack([a, b], axis=1))
         owner.append(np.full(len(first), number))
@@ -219,8 +222,9 @@ def _arrow_heads(s: _Strokes, seg, t0, t1, seen, screen, units) -> list:
     last, first = segments_of.max(), segments_of.min()
     end_seen = bool(seen[(seg == last)][-1]) if np.any(seg == last) else False
     start_seen = bool(seen[(seg == first)][0]) if np.any(seg == first) else False
-    ends.append((screen[last, 1], screen[last, 1] - screen[last, 0], end_seen))
-    if s.arrow == "both":
+    if s.heads[1]:
+        ends.append((screen[last, 1], screen[last, 1] - screen[last, 0], end_seen))
+    if s.arrow == "both" and s.heads[0]:
         ends.append((screen[first, 0], screen[first, 0] - screen[first, 1], start_seen))
     marks = []
     size = 4.0 * s.width + 4.0
