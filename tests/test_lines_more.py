@@ -316,3 +316,80 @@ def test_axes_in_perspective_land_where_the_formula_says():
     assert len(ticks) >= 9
     assert distance_to(np.array([t[0] for t in ticks]), edges).max() < 0.1
     assert all(len(t) == 2 and np.linalg.norm(t[1] - t[0]) > 1 for t in ticks)
+
+
+@pytest.mark.parametrize("alpha, azimuth, distance", [(30, 200, 3.2), (-20, 60, 2.2)])
+def test_curves_on_a_sphere_end_at_the_perspective_silhouette(alpha, azimuth, distance):
+    """Seen from the eye point E, a point P of the unit sphere is on its
+    outline where (P - E) . P = 0: on a parallel at latitude b, where
+    cos b (Ex cos t + Ey sin t) + Ez sin b = 1. The visible arc of each
+    parallel ends within 1 px of those two points (smaller than the half
+    a parallel camera sees)."""
+    camera = dict(CAMERA, alpha=alpha, azimuth=azimuth, distance=distance, zoom=40.0)
+    rings = []
+    for latitude in (0.0, 25.0, -30.0):
+        b = np.radians(latitude)
+        t = np.radians(azimuth) + np.linspace(np.pi, 3 * np.pi, 401)      # from the far side: one arc seen
+        rings.append(np.column_stack([np.cos(b) * np.cos(t), np.cos(b) * np.sin(t), np.full_like(t, np.sin(b))]))
+    scene = Scene([svgfacets.sphere()] + [line(r, color=colour_of(i)) for i, r in enumerate(rings)],
+                  camera=Camera(projection="perspective", **camera), canvas=Canvas(width=200, height=200))
+    frame = svgfacets.prepare(scene)
+    marks = line_marks(strokes.overlay(frame), len(rings))
+    E = eye_point(camera)
+    h, phase = np.hypot(E[0], E[1]), np.arctan2(E[1], E[0])
+    for latitude, (seen, _) in zip((0.0, 25.0, -30.0), marks):
+        b = np.radians(latitude)
+        c = (1 - E[2] * np.sin(b)) / (np.cos(b) * h)
+        assert abs(c) < 1
+        ends = phase + np.array([np.arccos(c), -np.arccos(c)])
+        true = formula(np.column_stack([np.cos(b) * np.cos(ends), np.cos(b) * np.sin(ends), np.full(2, np.sin(b))]),
+                       camera)
+        (arc,) = polylines(seen, frame.units)                  # one arc: no flicker
+        found = arc[[0, -1]]
+        gap = np.linalg.norm(found[:, None] - true[None], axis=2)
+        assert min(gap[0, 0] + gap[1, 1], gap[0, 1] + gap[1, 0]) < 2.0, gap
+        assert gap.min(axis=1).max() < 1.0, gap
+        # A parallel camera's outline (P . e = 0) lies well away: the check tells them apart.
+        e = (E - np.asarray(camera["target"])) / camera["distance"]
+        flat = phase + np.arccos(-e[2] * np.sin(b) / (np.cos(b) * np.hypot(e[0], e[1]))) * np.array([1, -1])
+        parallel = formula(np.column_stack([np.cos(b) * np.cos(flat), np.cos(b) * np.sin(flat), np.full(2, np.sin(b))]),
+                           camera)
+        assert np.linalg.norm(found[:, None] - parallel[None], axis=2).min() > 3
+        # The arc seen is the one facing the eye: its middle's (P - E) . P < 0.
+        middle = np.array([np.cos(b) * np.cos(phase), np.cos(b) * np.sin(phase), np.sin(b)])
+        assert distance_to(formula(middle, camera)[None], [arc])[0] < 0.1 and (middle - E) @ middle < 0
+
+
+def test_box_edges_in_perspective_are_seen_where_a_face_faces_the_eye_point():
+    """A hidden-line box close up: an edge is seen when one of its two faces
+    faces the eye point, N . (E - p) > 0 (in perspective, not N . e: the
+    box is chosen so that the two differ on a face)."""
+    camera = dict(CAMERA, alpha=20.0, azimuth=30.0, distance=2.5, zoom=40.0, target=(0.0, 0.0, 0.0))
+    E = eye_point(camera)
+    size = np.array([1.0, 3.0, 1.0])
+    box = svgfacets.box(size=tuple(size), edges="creases", edges_hidden="dashed")
+    scene = Scene([box], camera=Camera(projection="perspective", **camera), canvas=Canvas(width=200, height=200))
+    frame = svgfacets.prepare(scene)
+    d = {True: "", False: ""}
+    for mark in strokes.overlay(frame).marks:
+        d[mark.dash is None] += mark.d
+    seen_lines, hidden_lines = polylines(d[True], frame.units), polylines(d[False], frame.units)
+    half = size / 2
+    faces = [(axis, sign) for axis in range(3) for sign in (-1, 1)]
+    facing = {f: (E[f[0]] - f[1] * half[f[0]]) * f[1] > 0 for f in faces}
+    e = (E - np.asarray(camera["target"])) / camera["distance"]
+    assert any(facing[f] != (e[f[0]] * f[1] > 0) for f in faces)
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
+    count = 0
+    for i in range(8):
+        for j in range(i + 1, 8):
+            differ = np.flatnonzero(corners[i] != corners[j])
+            if len(differ) != 1:
+                continue
+            count += 1
+            others = [k for k in range(3) if k != differ[0]]
+            seen = any(facing[(k, int(np.sign(corners[i][k])))] for k in others)
+            middle = formula(np.linspace(corners[i], corners[j], 7)[1:-1], camera)
+            on = distance_to(middle, seen_lines if seen else hidden_lines)
+            assert np.all(on < 0.1), (i, j, seen)
+    assert count == 12
