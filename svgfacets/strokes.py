@@ -356,8 +356,36 @@ def _line_strokes(points, style, color, arrow="none") -> _Strokes:
                     style["dash"], style["hidden"], style["snap"], True, arrow)
 
 
+#: DejaVu Sans' advance widths (em) of what tick values and titles are made of;
+#: other characters count as :data:`WIDE`. Only for spacing the axes' text.
+ADVANCE = {**dict.fromkeys("0123456789", 0.636), "\u2212": 0.838, "-": 0.361, ".": 0.318, " ": 0.318,
+           "x": 0.592, "y": 0.592, "z": 0.525}
+WIDE = 0.7
+#: Cap height of digits (em): a text box's height.
+CAP = 0.73
+
+
+def text_box(text: str, size: float) -> np.ndarray:
+    """``(width, height)`` px of a line of text, estimated from DejaVu Sans' advances."""
+    return np.array([size * sum(ADVANCE.get(c, WIDE) for c in text), CAP * size])
+
+
+def _screen(view, points) -> np.ndarray:
+    """World points to screen px (through the warp when every point is in front of the eye)."""
+    return view.project(view.warp(points) if np.all(_in_front(view, points)) else points)
+
+
 def _box(span, axes: Axes, frame, style, text, color):
-    """A box's 12 edges; ticks, values and a title on one edge per axis, nearest the viewer."""
+    """A box's 12 edges; ticks, values and a title on one edge per axis, nearest the viewer.
+
+    The text is placed in px, off each edge on the side its outward
+    direction points to on screen: tick values ``gap`` beyond the ticks'
+    ends, the title beyond the values. Then no two texts overlap: values
+    along one axis are thinned to every second (third, ...) where
+    neighbours would touch, a value overlapping another axis's (at the
+    corner two axes share) is left out, and a title overlapping anything
+    or reaching off the canvas moves further out, or along its edge.
+    """
     view = frame.view
     corner = np.array([[span[0, i], span[1, j], span[2, k]] for k in (0, 1) for j in (0, 1) for i in (0, 1)])
     pairs = [(c, c | bit) for c in range(8) for bit in (1, 2, 4) if not c & bit]
@@ -367,7 +395,9 @@ def _box(span, axes: Axes, frame, style, text, color):
     centre = span.mean(axis=1)
     diagonal = float(np.linalg.norm(span[:, 1] - span[:, 0]))
     bottom = 0 if view.eye[2] >= 0 else 1
-    labels, tick_points = [], []
+    size = text["size"]
+    gap = 0.3 * size
+    tick_points, placed_axes = [], []
     for axis in range(3):
         others = [i for i in range(3) if i != axis]
         if axis < 2:
@@ -402,17 +432,111 @@ def _box(span, axes: Axes, frame, style, text, color):
         values = (np.asarray(axes.ticks[axis], dtype=float) if isinstance(axes.ticks, tuple)
                   else nice_ticks(span[axis, 0], span[axis, 1], axes.ticks))
         values = values[(values >= span[axis, 0] - 1e-9 * diagonal) & (values <= span[axis, 1] + 1e-9 * diagonal)]
-        for value, shown in zip(values, tick_text(values)):
-            at = base.copy()
-            at[axis] = value
-            tick_points.append(np.stack([at, at + 0.025 * diagonal * outward]))
-            labels.append(Label(text=shown, at=tuple(at + 0.07 * diagonal * outward), anchor="middle",
-                                offset=(0, text["size"] / 3), **text))
-        title_at = base + 0.16 * diagonal * outward
-        labels.append(Label(text=axes.labels[axis], at=tuple(title_at), anchor="middle",
-                            offset=(0, text["size"] / 3), **{**text, "size": text["size"] * 1.15}))
+        on_edge = np.repeat(base[None], len(values), axis=0)
+        on_edge[:, axis] = values
+        ends = on_edge + 0.025 * diagonal * outward
+        tick_points += [np.stack([a, b]) for a, b in zip(on_edge, ends)]
+        middle_end = base + 0.025 * diagonal * outward
+        away = _away(view, base, axis, outward, span, diagonal)
+        shown = tick_text(values)
+        boxes = np.array([text_box(t, size) for t in shown]).reshape(-1, 2)
+        reach = np.abs(away) @ boxes.T if len(boxes) else np.zeros(0)       # each box's extent along `away`
+        ends_px = _screen(view, ends).reshape(-1, 2)
+        centres = ends_px + (gap + reach / 2)[:, None] * away
+        keep = _thinned(centres, boxes, values, gap / 2)
+        title_box = text_box(axes.labels[axis], 1.15 * size)
+        lift = gap + (reach.max() if len(reach) else 0.0) + gap + (np.abs(away) @ title_box) / 2
+        # Anchors (what hides a text) where the text stood in 3D before it was placed in px.
+        placed_axes.append(dict(anchors=on_edge + 0.07 * diagonal * outward, shown=shown, centres=centres,
+                                boxes=boxes, keep=keep, away=away, title_anchor=base + 0.16 * diagonal * outward,
+                                title_px=_screen(view, middle_end[None])[0] + lift * away,
+                                title_box=title_box))
+    # Across the axes: a value overlapping one already placed is left out.
+    taken = []
+    for placed in placed_axes:
+        for i in np.flatnonzero(placed["keep"]):
+            box = _rect(placed["centres"][i], placed["boxes"][i], gap / 2)
+            if any(_overlap(box, other) for other in taken):
+                placed["keep"][i] = False
+        taken += [_rect(placed["centres"][i], placed["boxes"][i], gap / 2) for i in np.flatnonzero(placed["keep"])]
+    labels = []
+    for axis, placed in enumerate(placed_axes):
+        for i in np.flatnonzero(placed["keep"]):
+            labels.append(_placed_label(placed["shown"][i], placed["anchors"][i], placed["centres"][i],
+                                        placed["boxes"][i], view, text))
+    canvas = frame.scene.canvas
+    for axis, placed in enumerate(placed_axes):
+        where = _clear_place(placed["title_px"], placed["title_box"], placed["away"], taken, gap / 2, size,
+                             (canvas.width, canvas.height))
+        taken.append(_rect(where, placed["title_box"], gap / 2))
+        labels.append(_placed_label(axes.labels[axis], placed["title_anchor"], where, placed["title_box"], view,
+                                    {**text, "size": text["size"] * 1.15}))
     if tick_points:
         ticks = np.concatenate(tick_points)
         strokes.append(_Strokes(ticks, np.arange(0, len(ticks) + 1, 2), color, style["width"], None,
                                 style["hidden"], style["snap"], True))
     return strokes, labels
+
+
+def _away(view, base, axis, outward, span, diagonal) -> np.ndarray:
+    """The unit screen direction text moves off an edge: across the edge's
+    image, on the side ``outward`` points to (along ``outward``'s image
+    where the edge is seen end on)."""
+    ends = np.repeat(base[None], 2, axis=0)
+    ends[:, axis] = span[axis]
+    a, b = _screen(view, ends)
+    off = _screen(view, (base + 0.025 * diagonal * outward)[None])[0] - _screen(view, base[None])[0]
+    along = b - a
+    if np.hypot(*along) > 1.0:
+        across = np.array([-along[1], along[0]]) / np.hypot(*along)
+        side = across @ off
+        if abs(side) > 1e-9:
+            return across * np.sign(side)
+    length = np.hypot(*off)
+    return off / length if length > 0 else np.array([0.0, 1.0])
+
+
+def _clear_place(start, box, away, taken, pad, size, canvas) -> np.ndarray:
+    """Where a title's box, centred at ``start`` or moved out along ``away``
+    (and, failing that, along its edge too), kept on the canvas, overlaps no
+    box in ``taken``; ``start`` kept on the canvas where nothing is clear."""
+    across = np.array([-away[1], away[0]])
+    low = box / 2 + pad
+    high = np.maximum(low, np.asarray(canvas, dtype=float) - low)
+    for slide in (0, 1, -1, 2, -2, 3, -3, 4, -4):
+        for out in range(40):                    # out in steps of a fifth of the size
+            where = np.clip(start + 0.2 * size * out * away + 0.5 * size * slide * across, low, high)
+            if not any(_overlap(_rect(where, box, pad), other) for other in taken):
+                return where
+    return np.clip(start, low, high)
+
+
+def _thinned(centres, boxes, values, pad) -> np.ndarray:
+    """Which values to write: all, or every k-th (keeping 0) for the least k at which neighbours do not touch."""
+    count = len(values)
+    for k in range(1, max(count, 1) + 1):
+        zero = np.flatnonzero(np.abs(values) < 1e-12)
+        phase = int(zero[0]) % k if len(zero) else 0
+        keep = (np.arange(count) % k) == phase
+        index = np.flatnonzero(keep)
+        rects = [_rect(centres[i], boxes[i], pad) for i in index]
+        if not any(_overlap(p, q) for p, q in zip(rects[:-1], rects[1:])):
+            return keep
+    return np.zeros(count, dtype=bool)
+
+
+def _rect(centre, box, pad: float):
+    """``(x0, y0, x1, y1)``: a text box about its centre, ``pad`` px wider on each side."""
+    return (centre[0] - box[0] / 2 - pad, centre[1] - box[1] / 2 - pad,
+            centre[0] + box[0] / 2 + pad, centre[1] + box[1] / 2 + pad)
+
+
+def _overlap(p, q) -> bool:
+    return p[0] < q[2] and q[0] < p[2] and p[1] < q[3] and q[1] < p[3]
+
+
+def _placed_label(shown, anchor, centre, box, view, text) -> Label:
+    """A middle-anchored label at ``anchor`` (3D), its box centred at ``centre`` (px)."""
+    offset = centre - _screen(view, np.asarray(anchor, dtype=float)[None])[0]
+    return Label(text=shown, at=tuple(anchor), anchor="middle", offset=(float(offset[0]), float(offset[1] + box[1] / 2)),
+                 **text)

@@ -393,3 +393,58 @@ def test_box_edges_in_perspective_are_seen_where_a_face_faces_the_eye_point():
             on = distance_to(middle, seen_lines if seen else hidden_lines)
             assert np.all(on < 0.1), (i, j, seen)
     assert count == 12
+
+
+# --------------------------------------------------------------------------
+# 4. An axes box's text does not crowd
+
+
+FONT_FILE = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
+
+
+def ink_boxes(captions, units):
+    """Each caption's ink box (x0, y0, x1, y1) px, from DejaVu Sans' own glyphs (FreeType, through PIL)."""
+    from PIL import ImageFont
+
+    boxes = []
+    for c in captions:
+        font = ImageFont.truetype(FONT_FILE, size=c.size)
+        left, top, right, bottom = font.getbbox(c.text, anchor={"start": "ls", "middle": "ms", "end": "rs"}[c.anchor])
+        x, y = c.x / units, c.y / units
+        boxes.append((x + left, y + top, x + right, y + bottom))
+    return np.array(boxes)
+
+
+def overlapping(boxes):
+    a, b = boxes[:, None], boxes[None]
+    hit = (a[..., 0] < b[..., 2]) & (b[..., 0] < a[..., 2]) & (a[..., 1] < b[..., 3]) & (b[..., 1] < a[..., 3])
+    return np.argwhere(np.triu(hit, 1))
+
+
+@pytest.mark.skipif(not __import__("os").path.exists(FONT_FILE), reason="DejaVu Sans is not installed")
+@pytest.mark.parametrize("projection", ["parallel", "perspective"])
+def test_axes_box_text_never_overlaps_and_stays_on_the_canvas(projection):
+    """The ripple's box (gallery 24) on small canvases, and a long flat box
+    with dense ticks, from views all round: no two texts' ink boxes meet
+    (with the text placed in 3D, as before, every one of these 80 views had
+    two that did), every text is on the canvas, and each axis keeps its title."""
+    ripple = svgfacets.surface(z="exp(-x*x - y*y) * cos(0.5*(x*x + y*y))", x=[-2, 2], y=[-2, 2], resolution=[8, 8])
+    cases = [(ripple, Axes(style="box", range=((-2, 2), (-2, 2), (-0.2, 1)), ticks=5, size=11), 200, 170),
+             (svgfacets.sphere(radius=0.5, meridians=8, parallels=4),
+              Axes(style="box", range=((-1, 1), (-2, 3), (0, 0.5)), ticks=12), 200, 180)]
+    views = 0
+    for shape, axes, width, height in cases:
+        for alpha in (50, 15, 80, -35):
+            for azimuth in (0, 30, 135, 200, 290):
+                scene = Scene([shape, axes], camera=Camera(projection=projection, alpha=alpha, azimuth=azimuth),
+                              canvas=Canvas(width=width, height=height))
+                frame = svgfacets.prepare(scene)
+                captions = strokes.overlay(frame).captions
+                boxes = ink_boxes(captions, frame.units)
+                assert len(overlapping(boxes)) == 0, (alpha, azimuth, [(captions[i].text, captions[j].text)
+                                                                       for i, j in overlapping(boxes)])
+                assert boxes[:, :2].min() >= 0 and np.all(boxes[:, 2:] <= (width, height)), (alpha, azimuth)
+                texts = [c.text for c in captions]
+                assert all(texts.count(t) == 1 for t in "xyz"), texts
+                views += 1
+    assert views == 40
