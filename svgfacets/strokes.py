@@ -538,5 +538,5 @@ def _overlap(p, q) -> bool:
 def _placed_label(shown, anchor, centre, box, view, text) -> Label:
     """A middle-anchored label at ``anchor`` (3D), its box centred at ``centre`` (px)."""
     offset = centre - _screen(view, np.asarray(anchor, dtype=float)[None])[0]
-    return Label(text=shown, at=tuple(anchor), anchor="middle", offset=(float(offset[0]), float(offset[1] + box[1] / 2)),
-                 **text)
+    baseline = (float(offset[0]), float(offset[1] + box[1] / 2))
+    return Label(text=shown, at=tuple(anchor), anchor="middle", offset=baseline, **text)

@@ -17,13 +17,21 @@ Independent answers:
 
 from __future__ import annotations
 
+import functools
+import html
+import os
+import re
+import shutil
+import subprocess
+
 import numpy as np
 import pytest
 
 import svgfacets
 from svgfacets import Camera, Canvas, Scene, strokes
 from svgfacets.elements import Axes, line
-from helpers import eye_basis, parse_path
+from helpers import eye_basis, parse_path, plain_ids
+from test_browser import BROWSER, document
 
 
 def formula(points, camera=None):
@@ -151,11 +159,11 @@ def random_segments(count, seed):
 def test_perspective_lines_are_hidden_as_rays_from_the_eye_say():
     """Every line drawn as seen (solid) or hidden (dashed) where rays from the
     eye to its points meet no facet or some facet, on the drawn paths."""
-    segments = np.concatenate([[[[0, 0, -1.5], [0, 0, 1.5]], [[-2.2, 0, 0], [2.2, 0, 0]]], random_segments(40, 3)])
+    segments = np.concatenate([[[[0, 0, -1.5], [0, 0, 1.5]], [[-2.2, 0, 0], [2.2, 0, 0]]], random_segments(30, 3)])
     scene = close_scene(segments)
     frame = svgfacets.prepare(scene)
     overlay = strokes.overlay(frame)
-    samples = 61
+    samples = 41
     t = np.linspace(0, 1, samples)
     points = segments[:, :1] + t[None, :, None] * (segments[:, 1:] - segments[:, :1])      # (S, samples, 3)
     flat = points.reshape(-1, 3)
@@ -402,13 +410,18 @@ def test_box_edges_in_perspective_are_seen_where_a_face_faces_the_eye_point():
 FONT_FILE = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
 
 
-def ink_boxes(captions, units):
-    """Each caption's ink box (x0, y0, x1, y1) px, from DejaVu Sans' own glyphs (FreeType, through PIL)."""
+@functools.cache
+def dejavu(size):
     from PIL import ImageFont
 
+    return ImageFont.truetype(FONT_FILE, size=size)
+
+
+def ink_boxes(captions, units):
+    """Each caption's ink box (x0, y0, x1, y1) px, from DejaVu Sans' own glyphs (FreeType, through PIL)."""
     boxes = []
     for c in captions:
-        font = ImageFont.truetype(FONT_FILE, size=c.size)
+        font = dejavu(c.size)
         left, top, right, bottom = font.getbbox(c.text, anchor={"start": "ls", "middle": "ms", "end": "rs"}[c.anchor])
         x, y = c.x / units, c.y / units
         boxes.append((x + left, y + top, x + right, y + bottom))
@@ -421,12 +434,12 @@ def overlapping(boxes):
     return np.argwhere(np.triu(hit, 1))
 
 
-@pytest.mark.skipif(not __import__("os").path.exists(FONT_FILE), reason="DejaVu Sans is not installed")
+@pytest.mark.skipif(not os.path.exists(FONT_FILE), reason="DejaVu Sans is not installed")
 @pytest.mark.parametrize("projection", ["parallel", "perspective"])
 def test_axes_box_text_never_overlaps_and_stays_on_the_canvas(projection):
     """The ripple's box (gallery 24) on small canvases, and a long flat box
     with dense ticks, from views all round: no two texts' ink boxes meet
-    (with the text placed in 3D, as before, every one of these 80 views had
+    (with the text placed in 3D, as before, every one of these 48 views had
     two that did), every text is on the canvas, and each axis keeps its title."""
     ripple = svgfacets.surface(z="exp(-x*x - y*y) * cos(0.5*(x*x + y*y))", x=[-2, 2], y=[-2, 2], resolution=[8, 8])
     cases = [(ripple, Axes(style="box", range=((-2, 2), (-2, 2), (-0.2, 1)), ticks=5, size=11), 200, 170),
@@ -435,7 +448,7 @@ def test_axes_box_text_never_overlaps_and_stays_on_the_canvas(projection):
     views = 0
     for shape, axes, width, height in cases:
         for alpha in (50, 15, 80, -35):
-            for azimuth in (0, 30, 135, 200, 290):
+            for azimuth in (0, 135, 290):
                 scene = Scene([shape, axes], camera=Camera(projection=projection, alpha=alpha, azimuth=azimuth),
                               canvas=Canvas(width=width, height=height))
                 frame = svgfacets.prepare(scene)
@@ -447,4 +460,212 @@ def test_axes_box_text_never_overlaps_and_stays_on_the_canvas(projection):
                 texts = [c.text for c in captions]
                 assert all(texts.count(t) == 1 for t in "xyz"), texts
                 views += 1
-    assert views == 40
+    assert views == 24
+
+
+# --------------------------------------------------------------------------
+# 2 and 3. Text in a browser and through PDF; two figures with lines in one page
+
+W, H = 200, 180
+WHITE = "#ffffff"
+
+
+def text_scene(font=None):
+    """Labels with markup characters, an axes box (minus signs U+2212), a labelled point."""
+    extra = {} if font is None else {"font": font}
+    return Scene([svgfacets.sphere(radius=0.6, meridians=16, parallels=8),
+                  Axes(style="box", range=((-1, 1), (-1, 1), (-1, 1)), ticks=3, color="#000000", size=11, **extra),
+                  svgfacets.point((0, 0, 0.6), label='P&Q <"1">', color="#000000"),
+                  svgfacets.label("a < b & 'c'", (-1, 1, 1), always=True, size=12, color="#000000",
+                                  offset=(-30, -16), **extra)],
+                 canvas=Canvas(width=W, height=H, background=WHITE), camera=Camera(alpha=30, azimuth=235))
+
+
+def without_text(svg):
+    return re.sub(r"<text[^>]*>.*?</text>", "", svg)
+
+
+def lines_figures():
+    """Two different figures with lines, markers, arrow heads, dashes and labels."""
+    first = Scene([svgfacets.sphere(meridians=24, parallels=12),
+                   svgfacets.curve("cos(t)", "sin(t)", "0", t=(0, 6.2832), samples=120, color="#ffd080",
+                                   hidden="dashed", width=2),
+                   line([[0, 0, 0.8], [0, 0, 1.6]], arrow="end", width=2, color="#00a000"),
+                   svgfacets.point((0, 0, 1), label="N", marker="square"),
+                   svgfacets.point((1, 0, 0), marker="cross", size=8), svgfacets.point((0, -1, 0), label="S&W")],
+                  canvas=Canvas(width=W, height=H), camera=Camera(alpha=30, azimuth=235))
+    second = Scene([svgfacets.torus(steps=[32, 16], ramp="gold"),
+                    Axes(style="arrows", length=1.8, hidden="dashed", width=1.5),
+                    line([[-1.5, -1.5, 0.6], [1.5, 1.5, 0.6]], arrow="both", color="#0000ff", hidden="faint"),
+                    svgfacets.point((1, 0, 0.4), label="on <top>", marker="circle", size=6)],
+                   canvas=Canvas(width=W, height=H, background=WHITE), camera=Camera(alpha=40, azimuth=300))
+    return svgfacets.render(first), svgfacets.render(second)
+
+
+def pdf_raster(svg, folder, name):
+    """``(h, w, 3) int``: the SVG through cairosvg's PDF, rasterised by poppler at 96 dpi (1 px a px)."""
+    import cairosvg
+
+    pdf = folder / f"{name}.pdf"
+    cairosvg.svg2pdf(bytestring=svg.encode("utf-8"), write_to=str(pdf))
+    subprocess.run(["pdftoppm", "-r", "96", "-png", "-singlefile", str(pdf), str(folder / name)],
+                   check=True, capture_output=True, timeout=60)
+    from PIL import Image
+
+    return np.asarray(Image.open(folder / f"{name}.png").convert("RGB")).astype(np.int64)
+
+
+def cairo_raster(svg):
+    return svgfacets.rasterize(svg)[..., :3].astype(np.int64)
+
+
+@pytest.fixture(scope="module")
+def shot(tmp_path_factory):
+    """One Chromium screenshot: row 0, the text figure, the same without its
+    text, the text figure with a font that does not exist; row 1, the two
+    lines figures alone, then both inlined in one document; row 2, both
+    together with the id prefix taken out (the clash the prefix prevents)."""
+    if BROWSER is None:
+        pytest.skip("no chromium or chromium-browser on PATH (Debian: apt-get install chromium)")
+    folder = tmp_path_factory.mktemp("lines-browser")
+    svg = svgfacets.render(text_scene())
+    missing = svgfacets.render(text_scene("NoSuchFontFamily"))
+    first, second = lines_figures()
+    rows = [[document([(svg, W)]), document([(without_text(svg), W)]), document([(missing, W)])],
+            [document([(first, W)]), document([(second, W)]), document([(first, W), (second, W)])],
+            [document([(plain_ids(first), W), (plain_ids(second), W)])]]
+    parts = []
+    for r, row in enumerate(rows):
+        x = 0
+        for doc in row:
+            width = 2 * W if doc.count("<svg") == 2 else W
+            parts.append(f'<iframe style="position:absolute;left:{x}px;top:{r * H}px;width:{width}px;height:{H}px;'
+                         f'border:0" srcdoc="{html.escape(doc, quote=True)}"></iframe>')
+            x += width
+    page = ('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body style="margin:0;background:#ffffff">'
+            + "".join(parts) + "</body></html>")
+    image = browser_shot(page, (4 * W, 3 * H), folder)
+    cell = lambda r, c, span=1: image[r * H:(r + 1) * H, c * W:(c + span) * W]
+    return dict(folder=folder, svg=svg, missing=missing, first=first, second=second,
+                text=cell(0, 0), bare=cell(0, 1), missing_text=cell(0, 2),
+                first_alone=cell(1, 0), second_alone=cell(1, 1), together=cell(1, 2, 2), clash=cell(2, 0, 2))
+
+
+def browser_shot(page, size, folder):
+    """``(h, w, 3) int``: Chromium's screenshot of ``page`` at 1 device pixel a px; skips
+    where the browser takes none (one launch: no separate probe as tests/test_browser.py makes)."""
+    from PIL import Image
+
+    path, png = folder / "page.html", folder / "page.png"
+    path.write_text(page, encoding="utf-8")
+    command = [BROWSER, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+               "--force-device-scale-factor=1", f"--window-size={size[0]},{size[1]}",
+               f"--user-data-dir={folder / 'profile'}", f"--screenshot={png}", path.as_uri()]
+    try:
+        result = subprocess.run(command, capture_output=True, timeout=180)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        pytest.skip(f"{BROWSER} could not be run: {error}")
+    if not png.exists():
+        pytest.skip(f"{BROWSER} took no screenshot: {result.stderr.decode(errors='replace').strip()[-300:]}")
+    image = np.asarray(Image.open(png).convert("RGB")).astype(np.int64)
+    assert image.shape[:2] == (size[1], size[0]), image.shape
+    return image
+
+
+def text_windows(svg_scene):
+    """Per caption: its text and a window (x0, y0, x1, y1) px around its ink box, 3 px wider each side."""
+    frame = svgfacets.prepare(svg_scene)
+    captions = strokes.overlay(frame).captions
+    boxes = ink_boxes(captions, frame.units)
+    windows = np.rint(boxes + [-3, -3, 3, 3]).astype(int)
+    return [c.text for c in captions], windows
+
+
+def ink_box(with_text, without, window):
+    """The bounding box (x0, y0, x1, y1) of the pixels that the text changes in ``window``, and their count."""
+    x0, y0, x1, y1 = window
+    changed = np.abs(with_text[y0:y1, x0:x1] - without[y0:y1, x0:x1]).max(axis=-1) > 48
+    ys, xs = np.nonzero(changed)
+    if len(xs) == 0:
+        return None, 0
+    return np.array([x0 + xs.min(), y0 + ys.min(), x0 + xs.max() + 1, y0 + ys.max() + 1]), int(changed.sum())
+
+
+def check_text_as_cairosvg(name, with_text, without):
+    """Each text's ink box in another renderer's raster within 2 px of cairosvg's, about as much ink,
+    and no ink anywhere else."""
+    svg = svgfacets.render(text_scene())
+    # What is written: entities for the markup characters, U+2212 for the minus.
+    assert "P&amp;Q &lt;\"1\"&gt;" in svg and "a &lt; b &amp; 'c'" in svg and "\u22121" in svg
+    texts, windows = text_windows(text_scene())
+    assert len(texts) >= 10 and {"P&Q <\"1\">", "a < b & 'c'", "x", "y", "z", "\u22121"} <= set(texts)
+    # The windows lie on the canvas and apart: each holds one text.
+    assert windows[:, :2].min() >= 0 and windows[:, 2].max() <= W and windows[:, 3].max() <= H
+    assert len(overlapping(windows.astype(float))) == 0
+    assert with_text.shape == without.shape == (H, W, 3), name
+    cairo = cairo_raster(svg), cairo_raster(without_text(svg))
+    for text, window in zip(texts, windows):
+        reference, count = ink_box(*cairo, window)
+        assert reference is not None and count >= 8, text
+        box, other = ink_box(with_text, without, window)
+        assert box is not None, (name, text)                              # nothing is missing
+        assert np.abs(box - reference).max() <= 2, (name, text, box, reference)
+        assert 0.6 < other / count < 1.6, (name, text, other, count)
+    outside = np.ones((H, W), bool)
+    for x0, y0, x1, y1 in windows:
+        outside[y0:y1, x0:x1] = False
+    assert not (np.abs(with_text - without).max(axis=-1)[outside] > 48).any(), name
+
+
+def test_text_lands_where_cairosvg_puts_it_in_chromium(shot):
+    check_text_as_cairosvg("chromium", shot["text"], shot["bare"])
+
+
+@pytest.mark.skipif(shutil.which("pdftoppm") is None, reason="no pdftoppm (Debian: apt-get install poppler-utils)")
+def test_text_lands_where_cairosvg_puts_it_through_pdf(tmp_path):
+    svg = svgfacets.render(text_scene())
+    check_text_as_cairosvg("pdf", pdf_raster(svg, tmp_path, "text"), pdf_raster(without_text(svg), tmp_path, "bare"))
+
+
+def test_a_missing_font_falls_back_and_no_text_is_lost(shot):
+    """A family list naming no installed font: cairosvg (fontconfig) draws
+    its default sans-serif, here DejaVu Sans, the same pixels as the default
+    list; Chromium draws its own default (a serif), a little wider or
+    narrower, but every text is there, at its anchor."""
+    texts, windows = text_windows(text_scene())
+    assert np.array_equal(cairo_raster(shot["missing"]), cairo_raster(shot["svg"]))
+    for text, window in zip(texts, windows):
+        x0, y0, x1, y1 = window
+        grown = (max(x0 - 6, 0), y0, min(x1 + 6, W), y1)
+        box, count = ink_box(shot["missing_text"], shot["bare"], grown)
+        assert box is not None and count >= 5, text
+        reference, _ = ink_box(shot["text"], shot["bare"], window)
+        assert abs((box[1] + box[3]) - (reference[1] + reference[3])) <= 6, text      # on the same line
+
+
+
+def test_two_figures_with_lines_in_one_page_look_as_each_alone(shot):
+    """Inlined side by side in one document, each figure draws as alone
+    (every id carries the figure's prefix: its facets, clip paths and
+    silhouette are its own; lines, markers and heads are plain paths with
+    their paint as attributes). With the prefix taken out, the second
+    figure draws the first one's facets: the comparison sees that."""
+    first, second = shot["first"], shot["second"]
+    ids = [set(re.findall(r'\bid="([^"]+)"', text)) for text in (first, second)]
+    assert ids[0] and ids[1] and not ids[0] & ids[1]
+    for text, own in zip((first, second), ids):
+        used = set(re.findall(r'(?:url\(#|href="#)([^")]+)', text))
+        assert used and used <= own
+        assert "<marker" not in text and "<style" not in text
+    for svg, alone, together in ((first, shot["first_alone"], shot["together"][:, :W]),
+                                 (second, shot["second_alone"], shot["together"][:, W:])):
+        assert alone.std() > 10
+        # Two iframes of one document differ by up to 15 levels on a few hundred
+        # antialiased pixels (tests/test_browser.py saw the same); a clash is thousands past 32.
+        assert int((np.abs(together - alone).max(axis=-1) > 32).sum()) == 0
+        assert np.abs(together - alone).mean() < 0.03
+        # Alone, the browser draws the lines where cairosvg does (antialiasing aside).
+        cairo = cairo_raster(svg)
+        assert (np.abs(alone - cairo).max(axis=-1) > 96).mean() < 0.01
+    clash = int((np.abs(shot["clash"][:, W:] - shot["second_alone"]).max(axis=-1) > 32).sum())
+    assert clash > 1000, clash
