@@ -176,7 +176,12 @@ def test_colour_by_works_on_every_kind():
     for shape in (sf.sphere(meridians=12, parallels=6, color_by="z"), sf.torus(steps=(12, 6), color_by="x", lit=True),
                   sf.pyramids(level=1, color_by="y"), sf.lampshade(steps=(12, 3), color_by="z"),
                   sf.revolution(steps=(12, 4), color_by="z", colormap="coolwarm"),
-                  sf.sphere(meridians=4, parallels=1, color_by="values", values=list(range(12)))):
+                  sf.sphere(meridians=4, parallels=1, color_by="values", values=list(range(12))),
+                  sf.grid(z=np.outer(np.arange(4.0), np.arange(5.0)), color_by="z"),
+                  sf.parametric(x="u", y="v", z="u*v", u=[0, 1], v=[0, 1], resolution=[4, 3], color_by="values",
+                                values=np.arange(20.0).reshape(5, 4)),
+                  sf.teapot(resolution=(2, 2), color_by="values", values=np.arange(32 * 9.0)),
+                  sf.teapot(resolution=(2, 2), color_by="values", values=np.arange(32 * 4.0))):
         text = sf.render(sf.Scene([shape], canvas=sf.Canvas(width=80, height=80)))
         assert text.count("<path") > 2
 
