@@ -1052,6 +1052,15 @@ class _OnGrid:
     def facet_vertices(self) -> np.ndarray:
         return self._pieces
 
+    def facet_count(self) -> int:
+        return len(self._pieces)
+
+    def extent(self) -> float:
+        return _extent(self._points)
+
+    def corners(self) -> np.ndarray:
+        return _grid_corners(self)
+
     def check_values(self, facets=None, vertices=None) -> None:
         if self._values is not None and self._values.ndim == 2:
             each, cell = self._shapes()
@@ -1138,15 +1147,6 @@ class Grid(_OnGrid, Shape):
         rows = values.reshape((n, m) if values.size == m * n else (n - 1, m - 1))
         return rows.T[None]
 
-    def facet_count(self) -> int:
-        return len(self._pieces)
-
-    def extent(self) -> float:
-        return _extent(self._points)
-
-    def corners(self) -> np.ndarray:
-        return _grid_corners(self)
-
 
 #: ``[start, end]`` of a parameter: numbers, or formulas of the params such as ``"2*pi"``.
 Span = tuple[float | Formula, float | Formula]
@@ -1214,15 +1214,6 @@ class Parametric(_OnGrid, Shape):
     def _shapes(self):
         nu, nv = self.resolution
         return (nu + 1, nv + 1), (nu, nv)
-
-    def facet_count(self) -> int:
-        return len(self._pieces)
-
-    def extent(self) -> float:
-        return _extent(self._points)
-
-    def corners(self) -> np.ndarray:
-        return _grid_corners(self)
 
 
 #: Bezier models shipped with the package (``model = "teapot"``).
@@ -1305,15 +1296,6 @@ class Bezier(_OnGrid, Shape):
         self._set("_control", control)
         check_budget("resolution", len(control) * self.resolution[0] * self.resolution[1])
         _grid_pieces(self, grids.bezier_points(control, self.resolution), "resolution")
-
-    def facet_count(self) -> int:
-        return len(self._pieces)
-
-    def extent(self) -> float:
-        return _extent(self._points)
-
-    def corners(self) -> np.ndarray:
-        return _grid_corners(self)
 
 
 KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,
