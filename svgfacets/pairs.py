@@ -241,25 +241,42 @@ RECORD_CHUNK = 2_000_000
 def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray):
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
 
-    Boxes are ``(n, 2)`` lows and highs; a point is a box of no size. Both
-    sets list themselves in a grid of cells the size of the second set's
-    median box; a pair is kept in the first cell the two boxes share, so
-    each comes once. Returns index arrays sorted by ``i``, then ``j``.
+    Boxes are ``(n, d)`` lows and highs, ``d >= 2``; a point is a box of no
+    size. Both sets list themselves in a grid of cells over the first two
+    coordinates, the size of the second set's median box; a pair is kept in
+    the first cell the two boxes share, so each comes once, and only if the
+    boxes overlap in every coordinate. Returns index arrays, ``i`` in
+    ascending order (``j`` in the order of the cells, the same every time).
     """
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if len(low_a) == 0 or len(low_b) == 0:
         return empty
-    sides = np.maximum(high_b - low_b, 0).max(axis=1)
-    span = float(max(np.ptp(np.r_[low_a, high_a, low_b, high_b], axis=0).max(), 1e-300))
+    extent = np.maximum(high_b[:, :2] - low_b[:, :2], 0)
+    sides = np.maximum(extent[:, 0], extent[:, 1])
+    origin = np.minimum(low_a[:, :2].min(axis=0), low_b[:, :2].min(axis=0))
+    span = float(max((np.maximum(high_a[:, :2].max(axis=0), high_b[:, :2].max(axis=0)) - origin).max(), 1e-300))
     cell = max(float(np.median(sides)), span / 4096, 1e-300)
-    origin = np.minimum(low_a.min(axis=0), low_b.min(axis=0))
-    first_a, last_a = (np.floor((v - origin) / cell).astype(np.int64) for v in (low_a, high_a))
-    first_b, last_b = (np.floor((v - origin) / cell).astype(np.int64) for v in (low_b, high_b))
+    first_a, last_a = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_a, high_a))
+    first_b, last_b = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_b, high_b))
     rows = int(max(last_a[:, 1].max(), last_b[:, 1].max())) + 1
     owner_b, cx_b, cy_b = _records(first_b, last_b)
+    # Per record of the second set: whether its cell is the box's first in x
+    # (1) and in y (2); records, and the boxes' bounds (one array per bound),
+    # in key order: candidates then read runs of them, not scattered rows.
+    corner_b = _corner(cx_b, cy_b, first_b[owner_b])
     key_b = cx_b * rows + cy_b
-    order = np.argsort(key_b, kind="stable")
-    key_b, owner_b = key_b[order], owner_b[order]
+    cells = int(max(last_a[:, 0].max(), last_b[:, 0].max()) + 1) * rows
+    # (a radix sort for small grids; each cell's run of records found by
+    # one lookup in a table of cells where that table is not much larger)
+    order = np.argsort(key_b.astype(np.uint16) if cells <= 2 ** 16 else key_b, kind="stable")
+    key_b, owner_b, corner_b = key_b[order], owner_b[order], corner_b[order]
+    table = None
+    if cells <= 4 * len(key_b) + 1_000_000:
+        sizes = np.bincount(key_b, minlength=cells)
+        table = (np.cumsum(sizes) - sizes, sizes)
+    bounds_b = [(low_b[owner_b, axis], high_b[owner_b, axis]) for axis in range(low_b.shape[1])]
+    bounds_a = [(np.ascontiguousarray(low_a[:, axis]), np.ascontiguousarray(high_a[:, axis]))
+                for axis in range(low_a.shape[1])]
     found_a, found_b = [], []
     across = last_a - first_a + 1
     per_box = across[:, 0] * across[:, 1]
@@ -271,20 +288,30 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
         owner, cx, cy = _records(first_a[start:stop], last_a[start:stop])
         owner += start
         key = cx * rows + cy
-        begin, end = np.searchsorted(key_b, key, "left"), np.searchsorted(key_b, key, "right")
-        count = end - begin
+        if table is None:
+            begin = np.searchsorted(key_b, key, "left")
+            count = np.searchsorted(key_b, key, "right") - begin
+        else:
+            begin, count = table[0][key], table[1][key]
+        corner = _corner(cx, cy, first_a[owner])
+        # A record's cell is the pair's first shared one where, in each
+        # coordinate, it is the first cell of one of the two boxes.
         record = np.repeat(np.arange(len(key)), count)
-        offset = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-        i, j = owner[record], owner_b[begin[record] + offset]
-        once = ((cx[record] == np.maximum(first_a[i, 0], first_b[j, 0]))
-                & (cy[record] == np.maximum(first_a[i, 1], first_b[j, 1])))
-        i, j = i[once], j[once]
-        meet = np.all((low_a[i] <= high_b[j]) & (low_b[j] <= high_a[i]), axis=1)
+        at = np.arange(len(record)) - np.repeat(np.cumsum(count) - count - begin, count)
+        once = (corner[record] | corner_b[at]) == 3
+        record, at = record[once], at[once]
+        i = owner[record]
+        meet = np.ones(len(i), dtype=bool)
+        for (low, high), (low_i, high_i) in zip(bounds_b, bounds_a):
+            meet &= (low_i[i] <= high[at]) & (low[at] <= high_i[i])
         found_a.append(i[meet])
-        found_b.append(j[meet])
-    i, j = np.concatenate(found_a), np.concatenate(found_b)
-    order = np.lexsort((j, i))
-    return i[order], j[order]
+        found_b.append(owner_b[at[meet]])
+    return np.concatenate(found_a), np.concatenate(found_b)
+
+
+def _corner(cx, cy, first) -> np.ndarray:
+    """``(n,) int8``: 1 where cell ``cx`` is the box's first in x, plus 2 where ``cy`` is its first in y."""
+    return ((cx == first[:, 0]).astype(np.int8) + 2 * (cy == first[:, 1]).astype(np.int8)).astype(np.int8)
 
 
 def _records(first: np.ndarray, last: np.ndarray):

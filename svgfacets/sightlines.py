@@ -36,6 +36,7 @@ cells the size of a typical facet), boxes widened by ``snap``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,7 +67,18 @@ class Pieces:
 
 @dataclass
 class Occluders:
-    """Triangles (world and screen corners, normals) and the ground, ready to cut segments."""
+    """Triangles (world and screen corners, normals) and the ground, ready to cut segments.
+
+    Besides the corners, each triangle carries the linear forms every pair
+    evaluates (so that no pair recomputes them), coordinates last so that
+    a pair's gather gives contiguous rows: ``forms (5, 4, T)``, form ``k``
+    giving for a view-space point ``p`` the value ``forms[k, :3] . p -
+    forms[k, 3]``: its signed distance from the plane (towards ``normal``),
+    its distances inside the three edges in the plane (edge ``k`` from
+    corner ``k`` to ``k + 1``), and the smoothed normal's facing there
+    (linear through the barycentric coordinates); ``edges (3, 3, T)`` the
+    same for the screen edges of a screen point (``>= 0`` inside).
+    """
 
     world: np.ndarray        # (T, 3, 3)
     screen: np.ndarray       # (T, 3, 2) px
@@ -76,6 +88,14 @@ class Occluders:
     facing: np.ndarray       # (T, 3) corner normals . eye (closed shapes: smoothed across shallow edges)
     reach: np.ndarray        # (T,) longest edge
     ground: np.ndarray | None = None    # (k, 3) world corners
+    forms: np.ndarray | None = None          # (5, 4, T): plane, three edges, smoothed facing
+    edges: np.ndarray | None = None          # (3, 3, T): screen edges, inward, scaled by twice the area
+    ahead: np.ndarray | None = None          # (T,) normal . eye
+    covers: np.ndarray | None = None         # (T,) bool: can hide what lies behind (front, not edge-on)
+    depth: np.ndarray | None = None          # (T, 2) nearest and farthest corner depth
+    box: tuple | None = None                 # (T, 2) lowest and highest screen corner
+    spread: np.ndarray | None = None         # (T,) how far a point within d of the triangle
+                                             # (plane and edges) may lie from it, per unit of d
 
 
 #: Corners whose facets' normals differ by less than this (degrees) share a
@@ -101,17 +121,65 @@ def occluders(frame) -> Occluders:
     normal = cross / length[:, None]
     front = facets.two_sided[owner] | (facets.normal[owner] @ view.eye > 1e-12)
     closed = ~facets.two_sided[owner]
-    # Smoothed corner normals: the area-weighted mean over the corners at one point.
-    vertex = same_points(world.reshape(-1, 3))
+    # Smoothed corner normals: the area-weighted mean over the corners at one
+    # point. Points are labelled once per facet corner (a fan's corners are
+    # facet corners), not once per triangle corner.
+    labels = same_points(corners.reshape(-1, 3)).reshape(len(corners), k)
+    vertex = labels[:, fan].reshape(-1, 3)[keep].reshape(-1)
     summed = np.zeros((int(vertex.max()) + 1 if len(vertex) else 0, 3))
-    np.add.at(summed, vertex, np.repeat(cross, 3, axis=0))
+    for axis in range(3):        # (np.add.at is slow; bincount adds in the same order)
+        summed[:, axis] = np.bincount(vertex, np.repeat(cross[:, axis], 3), minlength=len(summed))
     smooth = summed[vertex] / np.maximum(np.linalg.norm(summed[vertex], axis=1, keepdims=True), 1e-300)
     own = np.repeat(normal, 3, axis=0)
     shallow = np.einsum("ij,ij->i", smooth, own) > np.cos(np.radians(CREASE))
     corner_normal = np.where(shallow[:, None], smooth, own).reshape(-1, 3, 3)
-    reach = np.linalg.norm(world - np.roll(world, -1, axis=1), axis=2).max(axis=1)
+    side = np.roll(world, -1, axis=1) - world                                # edge k: corner k to k + 1
+    lengths = np.linalg.norm(side, axis=2)
+    reach = _most(lengths)
+    facing = corner_normal @ view.eye
+    screen = view.project(world)
     ground = getattr(frame, "ground", None)          # in view space, like the facets
-    return Occluders(world, view.project(world), normal, front, closed, corner_normal @ view.eye, reach, ground)
+    found = Occluders(world, screen, normal, front, closed, facing, reach, ground)
+    # The forms of the pairs (see the class docstring).
+    inward = np.cross(normal[:, None, :], side)
+    inward /= np.maximum(np.linalg.norm(inward, axis=2, keepdims=True), 1e-300)
+    inward_offset = np.einsum("tkd,tkd->tk", inward, world)
+    height = np.einsum("tkd,tkd->tk", inward, np.roll(world, -2, axis=1) - world)
+    height = np.where(np.abs(height) > 0, height, 1.0)
+    weight = np.roll(facing, -2, axis=1) / height            # the corner opposite each edge
+    forms = np.concatenate([normal[:, None], inward, np.einsum("tk,tkd->td", weight, inward)[:, None]], axis=1)
+    offsets = np.column_stack([np.einsum("td,td->t", normal, world[:, 0]), inward_offset,
+                               np.einsum("tk,tk->t", weight, inward_offset)])
+    found.forms = np.ascontiguousarray(np.concatenate([forms, offsets[..., None]], axis=2).transpose(1, 2, 0))
+    sedge = np.roll(screen, -1, axis=1) - screen
+    area = _cross2(screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0])
+    sign = np.sign(area)[:, None, None]
+    edges = sign * np.stack([-sedge[..., 1], sedge[..., 0]], axis=-1)
+    offsets = np.einsum("tkd,tkd->tk", edges, screen)
+    found.edges = np.ascontiguousarray(np.concatenate([edges, offsets[..., None]], axis=2).transpose(1, 2, 0))
+    found.ahead = normal @ view.eye
+    found.covers = front & (np.abs(area) > 0) & (np.abs(found.ahead) > 1e-12)
+    depth = view.depth(world)
+    found.depth = np.column_stack([_least(depth), _most(depth)])
+    found.box = (_least(screen), _most(screen))
+    # A point within d of the plane and inside every edge pushed out by d lies
+    # in the triangle grown about its incentre, whose corners move out by
+    # d / sin(half the corner's angle), and off the plane by d at most.
+    cosine = -np.einsum("tkd,tkd->tk", side, np.roll(side, 1, axis=1)) / np.maximum(
+        lengths * np.roll(lengths, 1, axis=1), 1e-300)
+    half_sine = _least(np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0)))
+    found.spread = 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
+    return found
+
+
+def _least(values: np.ndarray) -> np.ndarray:
+    """The least along axis 1 (a short one: numpy reduces short inner axes slowly)."""
+    return functools.reduce(np.minimum, np.moveaxis(values, 1, 0))
+
+
+def _most(values: np.ndarray) -> np.ndarray:
+    """The greatest along axis 1."""
+    return functools.reduce(np.maximum, np.moveaxis(values, 1, 0))
 
 
 def same_points(points: np.ndarray) -> np.ndarray:
@@ -134,6 +202,12 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     False, against the facets as drawn (the facets' own edges: on a facet
     turned away is hidden, on one turned towards the eye is not). A segment
     whose ends coincide is a point: one run, seen or not.
+
+    Candidate pairs far apart in depth are settled before any interval is
+    made: a segment can be *on* a triangle only within ``near`` times the
+    triangle's ``spread`` of its depth range, and *nearby* within its reach
+    times that; beyond, a front triangle can only cover it, and a back one
+    does nothing.
     """
     view, tolerance = frame.view, frame.tolerance
     found = occluders(frame) if found is None else found
@@ -144,25 +218,44 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     smooth = np.broadcast_to(np.asarray(smooth, dtype=bool), (count,))
     near = snap / view.zoom                                         # scene units
     screen = view.project(segments)                                # (S, 2, 2)
-    low, high = screen.min(axis=1), screen.max(axis=1)
+    low, high = np.minimum(screen[:, 0], screen[:, 1]), np.maximum(screen[:, 0], screen[:, 1])
     widen = np.asarray(snap, dtype=float)[:, None] + 1e-9 * (1.0 + np.abs(screen).max())
-    seg, tri = box_pairs(low - widen, high + widen, found.screen.min(axis=1), found.screen.max(axis=1))
+    seg, tri = box_pairs(low - widen, high + widen, *found.box)
+    depth = view.depth(segments)
+    gap = np.maximum(np.maximum(found.depth[tri, 0] - np.maximum(depth[:, 0], depth[:, 1])[seg],
+                                np.minimum(depth[:, 0], depth[:, 1])[seg] - found.depth[tri, 1]), 0.0)
+    spread = found.spread[tri]
+    close = gap <= near[seg] * spread                    # may be on the triangle: everything
+    covers = ~close & found.covers[tri]                  # can only be covered (and nearby)
+    nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], near[seg]) * spread)
+    # Each segment as rows (coordinates first, so that a gather gives
+    # contiguous rows): its start and step in view space, then on screen.
+    rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
+                           screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
     events = [_bounds(count)]
-    for start in range(0, len(seg), CHUNK):
-        s, t = seg[start:start + CHUNK], tri[start:start + CHUNK]
-        events.append(_pair_events(segments[s], screen[s], near[s], smooth[s], s, found, t, view.eye, tolerance))
+    for level, pick in ((2, close), (1, nearby), (0, covers & ~nearby)):
+        s_all, t_all = seg[pick], tri[pick]
+        for start in range(0, len(s_all), CHUNK):
+            s, t = s_all[start:start + CHUNK], t_all[start:start + CHUNK]
+            events.append(_pair_events(np.take(rows, s, axis=1), near[s], smooth[s], s, found, t, tolerance, level))
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
     return _sweep(events)
 
 
-def _interval(alpha: np.ndarray, beta: np.ndarray):
-    """Where ``alpha + beta t >= 0`` for every column, within [0, 1]: ``lo, hi, nonempty``."""
+def _interval(alpha, beta):
+    """Where ``alpha[k] + beta[k] t >= 0`` for every ``k``, within [0, 1]: ``lo, hi, nonempty``.
+
+    ``alpha``, ``beta``: sequences of ``(m,)`` rows (one per half-line; a
+    row each keeps every operation on contiguous arrays).
+    """
+    lo, hi, held = 0.0, 1.0, True
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = -alpha / beta
-    lo = np.max(np.where(beta > 0, ratio, 0.0), axis=1, initial=0.0)
-    hi = np.min(np.where(beta < 0, ratio, 1.0), axis=1, initial=1.0)
-    held = np.all((beta != 0) | (alpha >= 0), axis=1)
+        for a, b in zip(alpha, beta):
+            ratio = -a / b
+            lo = np.maximum(lo, np.where(b > 0, ratio, 0.0))
+            hi = np.minimum(hi, np.where(b < 0, ratio, 1.0))
+            held = held & ((b != 0) | (a >= 0))
     return lo, hi, held & (lo < hi)
 
 
@@ -172,57 +265,64 @@ def _meet(first, second):
     return lo, hi, first[2] & second[2] & (lo < hi)
 
 
-def _within(a, u, q, n, inward, distance):
-    """Where ``a + t u`` lies within ``distance`` of triangle ``q``'s plane and of its edges, in its plane."""
-    plane_a = np.einsum("md,md->m", n, a - q[:, 0])
-    plane_u = np.einsum("md,md->m", n, u)
-    edge_a = np.einsum("mkd,mkd->mk", inward, a[:, None] - q)
-    edge_u = np.einsum("mkd,md->mk", inward, u)
-    alpha = np.column_stack([plane_a + distance, distance - plane_a, edge_a + distance[:, None]])
-    beta = np.column_stack([plane_u, -plane_u, edge_u])
-    return _interval(alpha, beta), (plane_a, plane_u, edge_a, edge_u)
+def _within(plane_a, plane_u, edge_a, edge_u, distance):
+    """Where ``a + t u`` lies within ``distance`` of a triangle's plane and of its edges, in its plane."""
+    return _interval([plane_a + distance, distance - plane_a, *(e + distance for e in edge_a)],
+                     [plane_u, -plane_u, *edge_u])
 
 
-def _pair_events(world, screen, near, curved, seg, found: Occluders, tri, eye, tolerance):
-    """The sweep events of candidate pairs (segment ``seg[i]``, triangle ``tri[i]``)."""
-    a, u = world[:, 0], world[:, 1] - world[:, 0]
-    q, n = found.world[tri], found.normal[tri]
-    front, closed = found.front[tri], found.closed[tri]
-    edge = np.roll(q, -1, axis=1) - q
-    inward = np.cross(n[:, None, :], edge)
-    inward /= np.maximum(np.linalg.norm(inward, axis=2, keepdims=True), 1e-300)
+def _values(forms, points, offsets=True):
+    """Each form of ``forms (k, d [+ 1], m)`` at ``points`` (``d`` rows of ``(m,)``): ``k`` rows."""
+    values = []
+    for form in forms:
+        value = form[0] * points[0]
+        for axis in range(1, len(points)):
+            value += form[axis] * points[axis]
+        values.append(value - form[len(points)] if offsets else value)
+    return values
+
+
+def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, level=2):
+    """The sweep events of candidate pairs (segment ``seg[i]``, triangle ``tri[i]``).
+
+    ``ends (10, m)``: each pair's segment start and step in view space,
+    then on screen, as rows. ``level`` 2: every part; 1: only covered and
+    nearby (the segment is not on the triangle); 0: only covered (not
+    nearby either).
+    """
+    a, u, start, step = ends[0:3], ends[3:6], ends[6:8], ends[8:10]
+    rows = 5 if level == 2 else 4 if level == 1 else 1
+    forms = np.take(found.forms[:rows], tri, axis=2)
+    value_a, value_u = _values(forms, a), _values(forms, u, offsets=False)
+    plane_a, plane_u = value_a[0], value_u[0]
+    # Covers: inside in screen, and the plane nearer along the view ray.
+    edges = np.take(found.edges, tri, axis=2)
+    ahead = found.ahead[tri]
+    way = np.where(ahead < 0, -1.0, 1.0)
+    cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
+                           [*_values(edges, step, offsets=False), -way * plane_u]))
+    cover[2] &= found.covers[tri]
+    smooth = found.closed[tri] & curved
+    parts = [(cover, (1, 0, 0, 0, 0))]               # far: covered by a front triangle ...
+    if level == 0:
+        return _events(seg, parts)
     # On: within `near` of the triangle; nearby: within one of its edge lengths.
-    on, (plane_a, plane_u, edge_a, edge_u) = _within(a, u, q, n, inward, near)
-    nearby, _ = _within(a, u, q, n, inward, np.maximum(found.reach[tri], near))
+    edge_a, edge_u = value_a[1:4], value_u[1:4]
+    nearby = _within(plane_a, plane_u, edge_a, edge_u, np.maximum(found.reach[tri], near))
+    parts.append((_only(_meet(cover, nearby), smooth), (-1, 1, 0, 0, 0)))   # ... nearby (a closed shape's facet within reach) ...
+    if level == 1:
+        return _events(seg, parts)
+    on = _within(plane_a, plane_u, edge_a, edge_u, near)
     # Which way the smoothed surface faces at the point: linear in t through
-    # its barycentric coordinates (edge distances over the heights).
-    height = np.einsum("mkd,mkd->mk", inward, np.roll(q, -2, axis=1) - q)
-    height = np.where(np.abs(height) > 0, height, 1.0)
-    facing = np.roll(found.facing[tri], -2, axis=1)          # the corner opposite each edge
-    side_a = (edge_a / height * facing).sum(axis=1)
-    side_u = (edge_u / height * facing).sum(axis=1)
-    towards = _interval(side_a[:, None], side_u[:, None])
-    away = _interval(-side_a[:, None], -side_u[:, None])
+    # its barycentric coordinates.
+    side_a, side_u = value_a[4], value_u[4]
+    towards = _interval([side_a], [side_u])
+    away = _interval([-side_a], [-side_u])
     on_front = _meet(on, towards)
     on_back = _meet(on, away)
-    # Covers: inside in screen, and the plane nearer along the view ray.
-    qs = found.screen[tri]
-    start, step = screen[:, 0], screen[:, 1] - screen[:, 0]
-    sedge = np.roll(qs, -1, axis=1) - qs
-    area = _cross2(qs[:, 1] - qs[:, 0], qs[:, 2] - qs[:, 0])
-    sign = np.sign(area)[:, None]
-    ahead = n @ eye
-    way = np.where(ahead < 0, -1.0, 1.0)
-    alpha = np.column_stack([sign * _cross2(sedge, start[:, None] - qs), -way * plane_a - tolerance * np.abs(ahead)])
-    beta = np.column_stack([sign * _cross2(sedge, step[:, None]), -way * plane_u])
-    cover = list(_interval(alpha, beta))
-    cover[2] &= front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
     cover_on = _meet(cover, on)
-    smooth = closed & curved
-    cover_nearby = _only(_meet(cover, nearby), smooth)
-    parts = [
-        (cover, (1, 0, 0, 0, 0)),              # far: covered by a front triangle ...
-        (cover_nearby, (-1, 1, 0, 0, 0)),      # ... nearby (a closed shape's facet within reach) ...
+    front = found.front[tri]
+    parts += [
         (_only(cover_on, ~smooth), (-1, 0, 0, 0, 0)),    # ... except where the segment lies on it
         (_only(cover_on, smooth), (0, -1, 0, 0, 0)),
         (_only(on_front, smooth), (0, 0, 1, 0, 0)),       # on the side turned towards the eye
@@ -261,7 +361,7 @@ def _ground_events(world, screen, near, ground: np.ndarray, view):
     height_u = (world[seg, 1] - world[seg, 0]) @ plane
     alpha = np.column_stack([sign * _cross2(sedge, start[:, None] - q), -height_a - near[seg]])
     beta = np.column_stack([sign * _cross2(sedge, step[:, None]), -height_u])
-    lo, hi, inside = _interval(alpha, beta)
+    lo, hi, inside = _interval(alpha.T, beta.T)
     weight = sign[:, 0].astype(np.int64)
     return _events(seg, [((lo, hi, inside & (weight > 0)), (0, 0, 0, 0, 1)),
                          ((lo, hi, inside & (weight < 0)), (0, 0, 0, 0, -1))])
