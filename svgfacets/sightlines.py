@@ -36,7 +36,6 @@ cells the size of a typical facet), boxes widened by ``snap``.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,35 +66,33 @@ class Pieces:
 
 @dataclass
 class Occluders:
-    """Triangles (world and screen corners, normals) and the ground, ready to cut segments.
+    """The frame's facets as triangles, and the ground, ready to cut segments.
 
-    Besides the corners, each triangle carries the linear forms every pair
-    evaluates (so that no pair recomputes them), coordinates last so that
-    a pair's gather gives contiguous rows: ``forms (5, 4, T)``, form ``k``
-    giving for a view-space point ``p`` the value ``forms[k, :3] . p -
-    forms[k, 3]``: its signed distance from the plane (towards ``normal``),
-    its distances inside the three edges in the plane (edge ``k`` from
-    corner ``k`` to ``k + 1``), and the smoothed normal's facing there
-    (linear through the barycentric coordinates); ``edges (3, 3, T)`` the
-    same for the screen edges of a screen point (``>= 0`` inside).
+    Each triangle carries the linear forms every pair evaluates (so that no
+    pair recomputes them), coordinates first so that a pair's gather gives
+    contiguous rows: ``forms (5, 4, T)``, form ``k`` giving for a
+    view-space point ``p`` the value ``forms[k, :3] . p - forms[k, 3]``:
+    its signed distance from the plane (towards the side seen for a front
+    triangle, outwards for a back one), its distances inside the three
+    edges in the plane (edge ``k`` from corner ``k`` to ``k + 1``), and the
+    facing of the smoothed normal there (``normal . eye``, linear through
+    the barycentric coordinates; closed shapes' corner normals are smoothed
+    across shallow edges); ``edges (3, 3, T)`` the same for the screen
+    edges at a screen point (``>= 0`` inside, scaled by twice the area).
     """
 
-    world: np.ndarray        # (T, 3, 3)
-    screen: np.ndarray       # (T, 3, 2) px
-    normal: np.ndarray       # (T, 3) unit, towards the side seen (front) or outwards (back)
+    forms: np.ndarray        # (5, 4, T): plane, three edges, smoothed facing
+    edges: np.ndarray        # (3, 3, T): screen edges
+    ahead: np.ndarray        # (T,) normal . eye
     front: np.ndarray        # (T,) bool: facing the eye (or two-sided)
     closed: np.ndarray       # (T,) bool: of a closed shape
-    facing: np.ndarray       # (T, 3) corner normals . eye (closed shapes: smoothed across shallow edges)
+    covers: np.ndarray       # (T,) bool: can hide what lies behind (front, not edge-on)
     reach: np.ndarray        # (T,) longest edge
-    ground: np.ndarray | None = None    # (k, 3) world corners
-    forms: np.ndarray | None = None          # (5, 4, T): plane, three edges, smoothed facing
-    edges: np.ndarray | None = None          # (3, 3, T): screen edges, inward, scaled by twice the area
-    ahead: np.ndarray | None = None          # (T,) normal . eye
-    covers: np.ndarray | None = None         # (T,) bool: can hide what lies behind (front, not edge-on)
-    depth: np.ndarray | None = None          # (T, 2) nearest and farthest corner depth
-    box: tuple | None = None                 # (T, 2) lowest and highest screen corner
-    spread: np.ndarray | None = None         # (T,) how far a point within d of the triangle
-                                             # (plane and edges) may lie from it, per unit of d
+    depth: np.ndarray        # (T, 2) nearest and farthest corner depth
+    box: tuple               # (T, 2) lowest and highest screen corner
+    spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
+                             # may lie from the triangle, per unit of d
+    ground: np.ndarray | None = None    # (k, 3) view-space corners
 
 
 #: Corners whose facets' normals differ by less than this (degrees) share a
@@ -105,81 +102,98 @@ CREASE = 30.0
 
 def occluders(frame) -> Occluders:
     """The frame's facets as triangles: front-facing (two-sided ones always) and the
-    back faces of closed shapes; degenerate triangles left out."""
+    back faces of closed shapes; degenerate triangles left out.
+
+    Worked in rows (``(3, T)`` arrays, one contiguous row per coordinate):
+    every step is a few whole-row operations.
+    """
     facets, view = frame.facets, frame.view
     corners = facets.corners
-    k = corners.shape[1]
-    fan = np.stack([np.zeros(k - 2, np.int64), np.arange(1, k - 1), np.arange(2, k)], axis=1)
-    world = corners[:, fan].reshape(-1, 3, 3)
-    owner = np.repeat(np.arange(len(corners)), k - 2)
-    cross = np.cross(world[:, 1] - world[:, 0], world[:, 2] - world[:, 0])
-    length = np.linalg.norm(cross, axis=1)
+    n, k = corners.shape[:2]
+    fans = k - 2                                  # triangles (0, i, i + 1) of each facet
+    rows = np.ascontiguousarray(corners.transpose(2, 0, 1))                    # (3, n, k)
+    labels = same_points(corners.reshape(-1, 3)).reshape(n, k)
+    # Triangle t = facet * fans + i: corners as rows, and their point labels.
+    tri = [np.repeat(rows[:, :, 0], fans, axis=1), rows[:, :, 1:k - 1].reshape(3, -1), rows[:, :, 2:].reshape(3, -1)]
+    vertex = [np.repeat(labels[:, 0], fans), labels[:, 1:k - 1].ravel(), labels[:, 2:].ravel()]
+    owner = np.repeat(np.arange(n), fans)
+    cross = _cross(tri[1] - tri[0], tri[2] - tri[0])
+    length = np.sqrt(_dot(cross, cross))
     keep = length > (frame.tolerance ** 2)
-    world, owner, cross, length = world[keep], owner[keep], cross[keep], length[keep]
-    flip = np.where(np.einsum("ij,ij->i", cross, facets.normal[owner]) < 0, -1.0, 1.0)[:, None]
-    cross *= flip
-    normal = cross / length[:, None]
-    front = facets.two_sided[owner] | (facets.normal[owner] @ view.eye > 1e-12)
+    tri, vertex = [c[:, keep] for c in tri], [v[keep] for v in vertex]
+    owner, cross, length = owner[keep], cross[:, keep], length[keep]
+    facet_normal = facets.normal[owner].T
+    cross *= np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0)
+    normal = cross / length
+    towards = facets.normal @ view.eye > 1e-12
+    front = (facets.two_sided | towards)[owner]
     closed = ~facets.two_sided[owner]
+    eye = view.eye[:, None]
     # Smoothed corner normals: the area-weighted mean over the corners at one
-    # point. Points are labelled once per facet corner (a fan's corners are
-    # facet corners), not once per triangle corner.
-    labels = same_points(corners.reshape(-1, 3)).reshape(len(corners), k)
-    vertex = labels[:, fan].reshape(-1, 3)[keep].reshape(-1)
-    summed = np.zeros((int(vertex.max()) + 1 if len(vertex) else 0, 3))
-    for axis in range(3):        # (np.add.at is slow; bincount adds in the same order)
-        summed[:, axis] = np.bincount(vertex, np.repeat(cross[:, axis], 3), minlength=len(summed))
-    smooth = summed[vertex] / np.maximum(np.linalg.norm(summed[vertex], axis=1, keepdims=True), 1e-300)
-    own = np.repeat(normal, 3, axis=0)
-    shallow = np.einsum("ij,ij->i", smooth, own) > np.cos(np.radians(CREASE))
-    corner_normal = np.where(shallow[:, None], smooth, own).reshape(-1, 3, 3)
-    side = np.roll(world, -1, axis=1) - world                                # edge k: corner k to k + 1
-    lengths = np.linalg.norm(side, axis=2)
-    reach = _most(lengths)
-    facing = corner_normal @ view.eye
-    screen = view.project(world)
-    ground = getattr(frame, "ground", None)          # in view space, like the facets
-    found = Occluders(world, screen, normal, front, closed, facing, reach, ground)
-    # The forms of the pairs (see the class docstring).
-    inward = np.cross(normal[:, None, :], side)
-    inward /= np.maximum(np.linalg.norm(inward, axis=2, keepdims=True), 1e-300)
-    inward_offset = np.einsum("tkd,tkd->tk", inward, world)
-    height = np.einsum("tkd,tkd->tk", inward, np.roll(world, -2, axis=1) - world)
-    height = np.where(np.abs(height) > 0, height, 1.0)
-    weight = np.roll(facing, -2, axis=1) / height            # the corner opposite each edge
-    forms = np.concatenate([normal[:, None], inward, np.einsum("tk,tkd->td", weight, inward)[:, None]], axis=1)
-    offsets = np.column_stack([np.einsum("td,td->t", normal, world[:, 0]), inward_offset,
-                               np.einsum("tk,tk->t", weight, inward_offset)])
-    found.forms = np.ascontiguousarray(np.concatenate([forms, offsets[..., None]], axis=2).transpose(1, 2, 0))
-    sedge = np.roll(screen, -1, axis=1) - screen
-    area = _cross2(screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0])
-    sign = np.sign(area)[:, None, None]
-    edges = sign * np.stack([-sedge[..., 1], sedge[..., 0]], axis=-1)
-    offsets = np.einsum("tkd,tkd->tk", edges, screen)
-    found.edges = np.ascontiguousarray(np.concatenate([edges, offsets[..., None]], axis=2).transpose(1, 2, 0))
-    found.ahead = normal @ view.eye
-    found.covers = front & (np.abs(area) > 0) & (np.abs(found.ahead) > 1e-12)
-    depth = view.depth(world)
-    found.depth = np.column_stack([_least(depth), _most(depth)])
-    found.box = (_least(screen), _most(screen))
+    # point (summed in triangle order, corner by corner: np.add.at's order).
+    every = np.stack(vertex, axis=1).ravel()
+    count = int(every.max()) + 1 if len(every) else 0
+    summed = np.stack([np.bincount(every, np.repeat(cross[axis], 3), minlength=count) for axis in range(3)])
+    unit = summed / np.maximum(np.sqrt(_dot(summed, summed)), 1e-300)
+    facing = []
+    for corner in range(3):
+        smooth = unit[:, vertex[corner]]
+        shallow = _dot(smooth, normal) > np.cos(np.radians(CREASE))
+        facing.append(_dot(np.where(shallow, smooth, normal), eye))
+    side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]               # edge k: corner k to k + 1
+    lengths = [np.sqrt(_dot(e, e)) for e in side]
+    reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
+    inward = []
+    for e in side:
+        v = _cross(normal, e)
+        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
+    inward_offset = [_dot(inward[j], tri[j]) for j in range(3)]
+    forms = np.empty((5, 4, len(length)))
+    forms[0, :3], forms[0, 3] = normal, _dot(normal, tri[0])
+    forms[4] = 0.0
+    for j in range(3):
+        height = _dot(inward[j], tri[(j + 2) % 3] - tri[j])
+        weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
+        forms[1 + j, :3], forms[1 + j, 3] = inward[j], inward_offset[j]
+        forms[4, :3] += weight * inward[j]
+        forms[4, 3] += weight * inward_offset[j]
+    # Screen corners (by view.project, as the segments are), edges, boxes.
+    screen = [view.project(c.T).T for c in tri]
+    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
+    area = sedge[0][0] * (screen[2][1] - screen[0][1]) - sedge[0][1] * (screen[2][0] - screen[0][0])
+    sign = np.sign(area)
+    edges = np.empty((3, 3, len(length)))
+    for j in range(3):
+        edges[j, 0], edges[j, 1] = -sign * sedge[j][1], sign * sedge[j][0]
+        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
+    ahead = _dot(normal, eye)
+    depth = [view.depth(c.T) for c in tri]
     # A point within d of the plane and inside every edge pushed out by d lies
     # in the triangle grown about its incentre, whose corners move out by
     # d / sin(half the corner's angle), and off the plane by d at most.
-    cosine = -np.einsum("tkd,tkd->tk", side, np.roll(side, 1, axis=1)) / np.maximum(
-        lengths * np.roll(lengths, 1, axis=1), 1e-300)
-    half_sine = _least(np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0)))
-    found.spread = 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
-    return found
+    half_sine = None
+    for j in range(3):
+        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
+        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
+        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    return Occluders(
+        forms=forms, edges=edges, ahead=ahead, front=front, closed=closed,
+        covers=front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12), reach=reach,
+        depth=np.column_stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
+        box=tuple(np.column_stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis]) for axis in range(2)])
+                  for pick in (np.minimum, np.maximum)),
+        spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6,
+        ground=getattr(frame, "ground", None))           # in view space, like the facets
 
 
-def _least(values: np.ndarray) -> np.ndarray:
-    """The least along axis 1 (a short one: numpy reduces short inner axes slowly)."""
-    return functools.reduce(np.minimum, np.moveaxis(values, 1, 0))
+def _dot(a, b):
+    """Row-wise dot products of ``(3, m)`` rows (or a ``(3, 1)`` column)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def _most(values: np.ndarray) -> np.ndarray:
-    """The greatest along axis 1."""
-    return functools.reduce(np.maximum, np.moveaxis(values, 1, 0))
+def _cross(a, b):
+    """Row-wise cross products of ``(3, m)`` rows."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 def same_points(points: np.ndarray) -> np.ndarray:
