@@ -409,7 +409,11 @@ def _sweep(events) -> Pieces:
     seg = np.concatenate([e[0] for e in events])
     t = np.clip(np.concatenate([e[1] for e in events]), 0.0, 1.0)
     weights = np.concatenate([e[2] for e in events])
-    order = np.lexsort((t, seg))
+    # One float key sorts by segment, then t (rounding keeps its order, and
+    # equal keys of unequal t are caught: then the two-key sort).
+    order = np.argsort(seg + 0.5 * t)
+    if not np.all((seg[order[1:]] != seg[order[:-1]]) | (t[order[1:]] >= t[order[:-1]])):
+        order = np.lexsort((t, seg))
     seg, t, weights = seg[order], t[order], weights[order]
     level = np.cumsum(weights, axis=0)       # every segment's weights sum to zero
     far, nearby, on_front, on_back, ground = level.T
@@ -418,8 +422,33 @@ def _sweep(events) -> Pieces:
     keep = (seg[:-1] == seg[1:]) & (t[1:] > t[:-1])
     index = np.flatnonzero(keep)
     run_seg, t0, t1, seen = seg[index], t[index], t[index + 1], ~hidden[index]
+    seen = _absorb_slivers(run_seg, t1 - t0, seen)
     # Merge neighbouring runs of one segment in the same state.
     new = np.r_[True, (run_seg[1:] != run_seg[:-1]) | (seen[1:] != seen[:-1])]
     starts = np.flatnonzero(new)
     ends = np.r_[starts[1:], len(run_seg)] - 1
     return Pieces(run_seg[starts], t0[starts], t1[ends], seen[starts])
+
+
+#: Runs shorter than this (a fraction of their segment) are rounding, not
+#: geometry: where two facets share an edge, the one's interval may end a
+#: few ulps before the other's begins.
+SLIVER = 1e-9
+
+
+def _absorb_slivers(segment, length, seen):
+    """``seen`` with each run shorter than :data:`SLIVER` taking its segment's previous
+    longer run's state (or, at the segment's start, the next one's), so that
+    the merge joins it: a sliver would break a path (and restart its dashes)."""
+    short = length < SLIVER
+    if not short.any():
+        return seen
+    position = np.arange(len(seen))
+    before = np.maximum.accumulate(np.where(short, -1, position))
+    after = np.minimum.accumulate(np.where(short, len(seen), position)[::-1])[::-1]
+    use_before = short & (before >= 0) & (segment[np.maximum(before, 0)] == segment)
+    use_after = short & ~use_before & (after < len(seen)) & (segment[np.minimum(after, len(seen) - 1)] == segment)
+    seen = seen.copy()
+    seen[use_before] = seen[before[use_before]]
+    seen[use_after] = seen[after[use_after]]
+    return seen

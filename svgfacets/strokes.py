@@ -133,9 +133,10 @@ def overlay(frame) -> Overlay:
     anchor_seen[pieces.segment[is_anchor] - first_anchor] = pieces.seen[is_anchor]
     anchor_seen &= before_eye
     piece_owner = np.where(is_anchor, -1, owner[pieces.segment])
+    data = _runs_by_stroke(strokes, pieces, piece_owner, screen, link, units)
     for number, s in enumerate(strokes):
-        mine = piece_owner == number
-        result.marks += _stroke_marks(s, pieces, mine, screen, link, units)
+        result.marks += _stroke_marks(s, data[2 * number], data[2 * number + 1], pieces, piece_owner, number,
+                                      screen, units)
     at = frame.view.project(anchors)
     result.marks += _point_marks(points, anchor_seen[:len(points)],
                                  at[:len(points)], before_eye[:len(points)], frame, ink)
@@ -168,17 +169,24 @@ def _ink(color: str, ink: str) -> str:
     return ink if color == AUTO else colors.css_color(color)
 
 
-def _stroke_marks(s: _Strokes, pieces, mine, screen, link, units) -> list:
+def _runs_by_stroke(strokes, pieces, piece_owner, screen, link, units) -> list:
+    """Path data of every stroke's seen runs and of its hidden ones (empty where its style
+    omits them): ``2 * len(strokes)`` strings, made in one pass."""
+    seen = pieces.seen
+    omit = np.array([s.hidden == "omit" for s in strokes] + [True], dtype=bool)   # (last: anchors)
+    keep = (piece_owner >= 0) & (seen | ~omit[piece_owner])
+    group = 2 * piece_owner + ~seen
+    index = np.flatnonzero(keep)
+    index = index[np.argsort(group[index], kind="stable")]          # each group in piece order
+    return _runs_data(pieces.segment[index], pieces.t0[index], pieces.t1[index], screen, link, units,
+                      group[index], 2 * len(strokes))
+
+
+def _stroke_marks(s: _Strokes, seen_d: str, hidden_d: str, pieces, piece_owner, number, screen, units) -> list:
     """The seen runs of one style as one path, the hidden ones (in their style) as another; arrow heads."""
     marks = []
-    index = np.flatnonzero(mine)
-    seg, t0, t1, seen = pieces.segment[index], pieces.t0[index], pieces.t1[index], pieces.seen[index]
-    for shown in (True, False):
-        if not shown and s.hidden == "omit":
-            continue
-        pick = seen == shown
-        d = _runs_data(seg[pick], t0[pick], t1[pick], screen, link, units)
-        if not d:
+    for shown, d in ((True, seen_d), (False, hidden_d)):
+        if not d or (not shown and s.hidden == "omit"):
             continue
         dash, opacity = s.dash, 1.0
         if not shown and s.hidden == "dashed":
@@ -186,30 +194,35 @@ def _stroke_marks(s: _Strokes, pieces, mine, screen, link, units) -> list:
         elif not shown and s.hidden == "faint":
             opacity = FAINT
         marks.append(Mark(d, s.color, s.width, dash, opacity))
-    if s.arrow != "none" and len(index):
-        marks += _arrow_heads(s, seg, t0, t1, seen, screen, units)
+    if s.arrow != "none":
+        index = np.flatnonzero(piece_owner == number)
+        if len(index):
+            marks += _arrow_heads(s, pieces.segment[index], pieces.t0[index], pieces.t1[index],
+                                  pieces.seen[index], screen, units)
     return marks
 
 
-def _runs_data(seg, t0, t1, screen, link, units) -> str:
-    """Path data of runs: a run continuing the last one (the next segment of
-    its polyline, ``link``, from t = 0) joins its subpath."""
+def _runs_data(seg, t0, t1, screen, link, units, group, count) -> list:
+    """Path data of runs, one string per ``group`` (sorted, ``count`` groups): a run
+    continuing the last one of its group (the next segment of its polyline,
+    ``link``, from t = 0) joins its subpath."""
     if len(seg) == 0:
-        return ""
+        return [""] * count
     a, b = screen[seg, 0], screen[seg, 1]
     start = a + t0[:, None] * (b - a)
     end = a + t1[:, None] * (b - a)
-    joins = np.r_[False, (seg[1:] == seg[:-1] + 1) & link[seg[1:]] & (t0[1:] == 0.0) & (t1[:-1] == 1.0)]
+    joins = np.r_[False, (seg[1:] == seg[:-1] + 1) & link[seg[1:]] & (t0[1:] == 0.0) & (t1[:-1] == 1.0)
+                  & (group[1:] == group[:-1])]
     # Points: each run's start where it does not join, and every run's end.
     new = ~joins
-    count = new.astype(np.int64) + 1
-    offsets = np.cumsum(count) - count
-    points = np.empty((int(count.sum()), 2))
+    count_ = new.astype(np.int64) + 1
+    offsets = np.cumsum(count_) - count_
+    points = np.empty((int(count_.sum()), 2))
     points[offsets[new]] = start[new]
-    points[offsets + count - 1] = end
+    points[offsets + count_ - 1] = end
     loop_starts = np.r_[offsets[new], len(points)]
     grid = np.rint(points * units).astype(np.int64)
-    return grouped_path_data(grid, loop_starts, np.zeros(len(loop_starts) - 1, np.int64), 1, closed=False)[0]
+    return grouped_path_data(grid, loop_starts, group[new], count, closed=False)
 
 
 def _arrow_heads(s: _Strokes, seg, t0, t1, seen, screen, units) -> list:
