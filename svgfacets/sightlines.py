@@ -92,6 +92,8 @@ class Occluders:
     box: tuple               # (T, 2) lowest and highest screen corner
     spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
                              # may lie from the triangle, per unit of d
+    cells: tuple             # (C,) first triangle and triangle count of each facet kept
+    cell_box: tuple          # (C, 2) lowest and highest screen corner of each
     ground: np.ndarray | None = None    # (k, 3) view-space corners
 
 
@@ -176,12 +178,16 @@ def occluders(frame) -> Occluders:
         cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
         sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
         half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    box = tuple(np.column_stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis]) for axis in range(2)])
+                for pick in (np.minimum, np.maximum))
+    first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
     return Occluders(
         forms=forms, edges=edges, ahead=ahead, front=front, closed=closed,
         covers=front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12), reach=reach,
         depth=np.column_stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
-        box=tuple(np.column_stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis]) for axis in range(2)])
-                  for pick in (np.minimum, np.maximum)),
+        box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
+        cell_box=(np.minimum.reduceat(box[0], first, axis=0), np.maximum.reduceat(box[1], first, axis=0))
+        if len(first) else box,
         spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6,
         ground=getattr(frame, "ground", None))           # in view space, like the facets
 
@@ -234,20 +240,25 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     screen = view.project(segments)                                # (S, 2, 2)
     low, high = np.minimum(screen[:, 0], screen[:, 1]), np.maximum(screen[:, 0], screen[:, 1])
     widen = np.asarray(snap, dtype=float)[:, None] + 1e-9 * (1.0 + np.abs(screen).max())
-    seg, tri = box_pairs(low - widen, high + widen, *found.box)
-    depth = view.depth(segments)
-    gap = np.maximum(np.maximum(found.depth[tri, 0] - np.maximum(depth[:, 0], depth[:, 1])[seg],
-                                np.minimum(depth[:, 0], depth[:, 1])[seg] - found.depth[tri, 1]), 0.0)
-    spread = found.spread[tri]
-    close = gap <= near[seg] * spread                    # may be on the triangle: everything
-    covers = ~close & found.covers[tri]                  # can only be covered (and nearby)
-    nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], near[seg]) * spread)
+    # Pairs of a segment and a facet's box, then of the segment and each of
+    # the facet's triangles whose own box it meets (half the boxes to sort).
+    low, high = low - widen, high + widen
+    seg, cell = box_pairs(low, high, *found.cell_box)
+    first, many = found.cells
+    many = many[cell]
+    seg = np.repeat(seg, many)
+    tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
+    box_low, box_high = found.box
+    meet = ((box_low[tri, 0] <= high[seg, 0]) & (low[seg, 0] <= box_high[tri, 0])
+            & (box_low[tri, 1] <= high[seg, 1]) & (low[seg, 1] <= box_high[tri, 1]))
+    seg, tri = seg[meet], tri[meet]
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.
     rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
                            screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
+    seg, tri, close, nearby, covers = _settle(segments, near, smooth, found, seg, tri, view)
     events = [_bounds(count)]
-    for level, pick in ((2, close), (1, nearby), (0, covers & ~nearby)):
+    for level, pick in ((2, close), (1, nearby), (0, covers)):
         s_all, t_all = seg[pick], tri[pick]
         for start in range(0, len(s_all), CHUNK):
             s, t = s_all[start:start + CHUNK], t_all[start:start + CHUNK]
@@ -255,6 +266,28 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
     return _sweep(events)
+
+
+def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
+    """Candidate pairs that can add anything, and what they can add:
+    ``seg, tri`` and three masks: every part (``close``: the segment may lie
+    on the triangle), covered and nearby only, covered only.
+
+    A segment can be on a triangle only where their depth ranges lie within
+    ``near`` times the triangle's ``spread``, and nearby within its reach
+    times that; beyond, a front triangle can only cover it, and a back one
+    adds nothing.
+    """
+    depth = view.depth(segments)
+    gap = np.maximum(np.maximum(found.depth[tri, 0] - np.maximum(depth[:, 0], depth[:, 1])[seg],
+                                np.minimum(depth[:, 0], depth[:, 1])[seg] - found.depth[tri, 1]), 0.0)
+    spread = found.spread[tri]
+    distance = near[seg]
+    close = gap <= distance * spread
+    covers = ~close & found.covers[tri]
+    nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], distance) * spread)
+    useful = close | covers
+    return seg[useful], tri[useful], close[useful], nearby[useful], (covers & ~nearby)[useful]
 
 
 def _interval(alpha, beta):
