@@ -63,9 +63,18 @@ def line_mask(image):
 
 
 def oracle_masks(frame, size, place=None):
-    """Pixels a seen line must cover (within 0.5 px of a seen sample, away from hidden ones)
-    and pixels no line may cover (farther than 2 px from every seen sample)."""
-    seen_px, hidden_px = [], []
+    """Pixels a seen line must cover and pixels no line may cover.
+
+    Must: within 0.5 px of a sample the oracle surely sees, and farther than
+    2.5 px from every sample it takes for hidden. Never: within 0.5 px of a
+    surely hidden sample, and farther than 2.5 px from every sample it takes
+    for seen. A sample the oracle is unsure of (a facet within 0.5 px in
+    depth or in screen: a curve on the surface, the rim) is judged by
+    neither mask but keeps the pixels around it from being judged against
+    its best guess; the sure samples alone would leave a drawn seen line
+    next to unsure samples counted as a line where none may be.
+    """
+    seen_px, hidden_px, maybe_seen_px, maybe_hidden_px = [], [], [], []
     for c in curves():
         length = np.linalg.norm(np.diff(frame.view.project(c), axis=0), axis=1).sum()
         t = np.linspace(0, 1, max(int(length / 0.2), 2))
@@ -78,6 +87,8 @@ def oracle_masks(frame, size, place=None):
         screen = frame.view.project(points) if place is None else place(points)
         seen_px.append(screen[seen & ~unsure])
         hidden_px.append(screen[~seen & ~unsure])
+        maybe_seen_px.append(screen[seen])
+        maybe_hidden_px.append(screen[~seen])
     yy, xx = np.mgrid[0:size, 0:size] + 0.5
     def near(points, radius):
         mask = np.zeros((size, size), bool)
@@ -92,10 +103,10 @@ def oracle_masks(frame, size, place=None):
                 close = d <= radius
                 mask[py[ok][close], px[ok][close]] = True
         return mask
-    seen = np.concatenate(seen_px)
-    hidden = np.concatenate(hidden_px)
-    must = near(seen, 0.5) & ~near(hidden, 2.5)
-    never = ~near(seen, 2.5) & near(hidden, 0.5)
+    seen, hidden = np.concatenate(seen_px), np.concatenate(hidden_px)
+    maybe_seen, maybe_hidden = np.concatenate(maybe_seen_px), np.concatenate(maybe_hidden_px)
+    must = near(seen, 0.5) & ~near(maybe_hidden, 2.5)
+    never = near(hidden, 0.5) & ~near(maybe_seen, 2.5)
     return must, never
 
 

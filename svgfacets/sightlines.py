@@ -114,7 +114,7 @@ def occluders(frame) -> Occluders:
     n, k = corners.shape[:2]
     fans = k - 2                                  # triangles (0, i, i + 1) of each facet
     rows = np.ascontiguousarray(corners.transpose(2, 0, 1))                    # (3, n, k)
-    labels = same_points(corners.reshape(-1, 3)).reshape(n, k)
+    labels = _point_classes(corners.reshape(-1, 3)).reshape(n, k)
     # Triangle t = facet * fans + i: corners as rows, and their point labels.
     tri = [np.repeat(rows[:, :, 0], fans, axis=1), rows[:, :, 1:k - 1].reshape(3, -1), rows[:, :, 2:].reshape(3, -1)]
     vertex = [np.repeat(labels[:, 0], fans), labels[:, 1:k - 1].ravel(), labels[:, 2:].ravel()]
@@ -200,6 +200,25 @@ def _dot(a, b):
 def _cross(a, b):
     """Row-wise cross products of ``(3, m)`` rows."""
     return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _point_classes(points: np.ndarray) -> np.ndarray:
+    """``(n,) int``: equal labels for equal points (exact coordinates), by one sort of a hash
+    of their bits; as :func:`same_points` (other numbers), which it falls back
+    on when two different points share a hash."""
+    if len(points) == 0:
+        return np.zeros(0, np.int64)
+    bits = np.ascontiguousarray(points + 0.0).view(np.int64)        # (+ 0.0: -0.0 is 0.0)
+    key = bits[:, 0] * np.int64(-7046029254386353131) + bits[:, 1] * np.int64(4354685564936845319) \
+        + bits[:, 2] * np.int64(-3335678366873096957)              # wraps: a hash
+    order = np.argsort(key)
+    key, bits = key[order], bits[order]
+    new = np.r_[True, key[1:] != key[:-1]]
+    if np.any(~new[1:] & np.any(bits[1:] != bits[:-1], axis=1)):
+        return same_points(points)
+    label = np.empty(len(points), np.int64)
+    label[order] = np.cumsum(new) - 1
+    return label
 
 
 def same_points(points: np.ndarray) -> np.ndarray:
@@ -418,22 +437,30 @@ def _cross2(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+#: The weights events carry, as codes into this table: 0 for none, then
+#: each weight of :func:`_pair_events` and :func:`_ground_events` (odd) and
+#: its negation (even), the interval's start and end.
+_WEIGHTS = [(1, 0, 0, 0, 0), (-1, 1, 0, 0, 0), (-1, 0, 0, 0, 0), (0, -1, 0, 0, 0),
+            (0, 0, 1, 0, 0), (0, 0, 0, 1, 0), (0, 0, 0, 0, 1), (0, 0, 0, 0, -1)]
+_TABLE = np.array([(0,) * CHANNELS] + [v for w in _WEIGHTS for v in (w, tuple(-x for x in w))], dtype=np.int32)
+
+
 def _events(seg, parts):
-    """Interval starts (+weights) and ends (-weights): ``(segment, t, weights (e, 4))``."""
-    segs, ts, weights = [], [], []
+    """Interval starts and ends: ``(segment, t, weight code)`` (codes into ``_TABLE``)."""
+    segs, ts, codes = [], [], []
     for (lo, hi, mask), weight in parts:
         picked = np.flatnonzero(mask)
-        w = np.asarray(weight, dtype=np.int64)
+        code = 2 * _WEIGHTS.index(weight) + 1
         segs += [seg[picked], seg[picked]]
         ts += [lo[picked], hi[picked]]
-        weights += [np.broadcast_to(w, (len(picked), CHANNELS)), np.broadcast_to(-w, (len(picked), CHANNELS))]
-    return np.concatenate(segs), np.concatenate(ts), np.concatenate(weights)
+        codes += [np.full(len(picked), code, np.int8), np.full(len(picked), code + 1, np.int8)]
+    return np.concatenate(segs), np.concatenate(ts), np.concatenate(codes)
 
 
 def _bounds(count: int):
     """Each segment's ends, as events of no weight."""
     seg = np.repeat(np.arange(count), 2)
-    return seg, np.tile([0.0, 1.0], count), np.zeros((2 * count, CHANNELS), np.int64)
+    return seg, np.tile([0.0, 1.0], count), np.zeros(2 * count, np.int8)
 
 
 def _sweep(events) -> Pieces:
@@ -441,15 +468,17 @@ def _sweep(events) -> Pieces:
     events = [e for e in events if e is not None]
     seg = np.concatenate([e[0] for e in events])
     t = np.clip(np.concatenate([e[1] for e in events]), 0.0, 1.0)
-    weights = np.concatenate([e[2] for e in events])
+    code = np.concatenate([e[2] for e in events])
     # One float key sorts by segment, then t (rounding keeps its order, and
     # equal keys of unequal t are caught: then the two-key sort).
     order = np.argsort(seg + 0.5 * t)
-    if not np.all((seg[order[1:]] != seg[order[:-1]]) | (t[order[1:]] >= t[order[:-1]])):
+    sorted_seg, sorted_t = seg[order], t[order]
+    if not np.all((sorted_seg[1:] != sorted_seg[:-1]) | (sorted_t[1:] >= sorted_t[:-1])):
         order = np.lexsort((t, seg))
-    seg, t, weights = seg[order], t[order], weights[order]
-    level = np.cumsum(weights, axis=0)       # every segment's weights sum to zero
-    far, nearby, on_front, on_back, ground = level.T
+        sorted_seg, sorted_t = seg[order], t[order]
+    seg, t, code = sorted_seg, sorted_t, code[order]
+    # Every segment's weights sum to zero: one running sum per channel.
+    far, nearby, on_front, on_back, ground = (np.cumsum(column[code]) for column in _TABLE.T)
     hidden = (far > 0) | (((nearby > 0) | (on_back > 0)) & (on_front == 0)) | (ground != 0)
     # Run i goes from event i to event i + 1 of the same segment, in the state after event i.
     keep = (seg[:-1] == seg[1:]) & (t[1:] > t[:-1])
