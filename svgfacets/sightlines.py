@@ -88,8 +88,8 @@ class Occluders:
     closed: np.ndarray       # (T,) bool: of a closed shape
     covers: np.ndarray       # (T,) bool: can hide what lies behind (front, not edge-on)
     reach: np.ndarray        # (T,) longest edge
-    depth: np.ndarray        # (T, 2) nearest and farthest corner depth
-    box: tuple               # (T, 2) lowest and highest screen corner
+    depth: np.ndarray        # (2, T) nearest and farthest corner depth
+    box: np.ndarray          # (4, T) least x and y of the screen corners, then greatest
     spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
                              # may lie from the triangle, per unit of d
     cells: tuple             # (C,) first triangle and triangle count of each facet kept
@@ -178,16 +178,16 @@ def occluders(frame) -> Occluders:
         cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
         sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
         half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
-    box = tuple(np.column_stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis]) for axis in range(2)])
-                for pick in (np.minimum, np.maximum))
+    box = np.stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis])
+                    for pick in (np.minimum, np.maximum) for axis in range(2)])
     first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
     return Occluders(
         forms=forms, edges=edges, ahead=ahead, front=front, closed=closed,
         covers=front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12), reach=reach,
-        depth=np.column_stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
+        depth=np.stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
         box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
-        cell_box=(np.minimum.reduceat(box[0], first, axis=0), np.maximum.reduceat(box[1], first, axis=0))
-        if len(first) else box,
+        cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
+        if len(first) else (box[:2].T, box[2:].T),
         spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6,
         ground=getattr(frame, "ground", None))           # in view space, like the facets
 
@@ -267,9 +267,10 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     many = many[cell]
     seg = np.repeat(seg, many)
     tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
-    box_low, box_high = found.box
-    meet = ((box_low[tri, 0] <= high[seg, 0]) & (low[seg, 0] <= box_high[tri, 0])
-            & (box_low[tri, 1] <= high[seg, 1]) & (low[seg, 1] <= box_high[tri, 1]))
+    meet = np.ones(len(seg), dtype=bool)
+    for axis in range(2):
+        meet &= (np.take(found.box[axis], tri) <= np.take(high[:, axis], seg))
+        meet &= (np.take(low[:, axis], seg) <= np.take(found.box[2 + axis], tri))
     seg, tri = seg[meet], tri[meet]
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.
@@ -277,11 +278,13 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
                            screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
     seg, tri, close, nearby, covers = _settle(segments, near, smooth, found, seg, tri, view)
     events = [_bounds(count)]
-    for level, pick in ((2, close), (1, nearby), (0, covers)):
+    hides = found.covers[tri]
+    for parts, pick in (((True, True, True), close & hides), ((False, False, True), close & ~hides),
+                        ((True, True, False), nearby), ((True, False, False), covers)):
         s_all, t_all = seg[pick], tri[pick]
         for start in range(0, len(s_all), CHUNK):
             s, t = s_all[start:start + CHUNK], t_all[start:start + CHUNK]
-            events.append(_pair_events(np.take(rows, s, axis=1), near[s], smooth[s], s, found, t, tolerance, level))
+            events.append(_pair_events(np.take(rows, s, axis=1), near[s], smooth[s], s, found, t, tolerance, *parts))
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
     return _sweep(events)
@@ -298,8 +301,8 @@ def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
     adds nothing.
     """
     depth = view.depth(segments)
-    gap = np.maximum(np.maximum(found.depth[tri, 0] - np.maximum(depth[:, 0], depth[:, 1])[seg],
-                                np.minimum(depth[:, 0], depth[:, 1])[seg] - found.depth[tri, 1]), 0.0)
+    gap = np.maximum(np.maximum(np.take(found.depth[0], tri) - np.take(np.maximum(depth[:, 0], depth[:, 1]), seg),
+                                np.take(np.minimum(depth[:, 0], depth[:, 1]), seg) - np.take(found.depth[1], tri)), 0.0)
     spread = found.spread[tri]
     distance = near[seg]
     close = gap <= distance * spread
@@ -348,54 +351,54 @@ def _values(forms, points, offsets=True):
     return values
 
 
-def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, level=2):
+def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, covered=True, nearby=True, on=True):
     """The sweep events of candidate pairs (segment ``seg[i]``, triangle ``tri[i]``).
 
     ``ends (10, m)``: each pair's segment start and step in view space,
-    then on screen, as rows. ``level`` 2: every part; 1: only covered and
-    nearby (the segment is not on the triangle); 0: only covered (not
-    nearby either).
+    then on screen, as rows. ``covered``, ``nearby``, ``on``: which parts
+    the pairs can have (:func:`_settle`): a triangle that hides nothing
+    can only be lain on; one the segment is not on can only cover it, and
+    be nearby.
     """
     a, u, start, step = ends[0:3], ends[3:6], ends[6:8], ends[8:10]
-    rows = 5 if level == 2 else 4 if level == 1 else 1
-    forms = np.take(found.forms[:rows], tri, axis=2)
+    rows = [0] + ([1, 2, 3] if nearby or on else []) + ([4] if on else [])
+    forms = np.take(found.forms[rows], tri, axis=2)
     value_a, value_u = _values(forms, a), _values(forms, u, offsets=False)
     plane_a, plane_u = value_a[0], value_u[0]
-    # Covers: inside in screen, and the plane nearer along the view ray.
-    edges = np.take(found.edges, tri, axis=2)
-    ahead = found.ahead[tri]
-    way = np.where(ahead < 0, -1.0, 1.0)
-    cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
-                           [*_values(edges, step, offsets=False), -way * plane_u]))
-    cover[2] &= found.covers[tri]
     smooth = found.closed[tri] & curved
-    parts = [(cover, (1, 0, 0, 0, 0))]               # far: covered by a front triangle ...
-    if level == 0:
-        return _events(seg, parts)
-    # On: within `near` of the triangle; nearby: within one of its edge lengths.
+    parts = []
+    if covered:
+        # Covers: inside in screen, and the plane nearer along the view ray.
+        edges = np.take(found.edges, tri, axis=2)
+        ahead = found.ahead[tri]
+        way = np.where(ahead < 0, -1.0, 1.0)
+        cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
+                               [*_values(edges, step, offsets=False), -way * plane_u]))
+        cover[2] &= found.covers[tri]
+        parts.append((cover, (1, 0, 0, 0, 0)))          # far: covered by a front triangle ...
     edge_a, edge_u = value_a[1:4], value_u[1:4]
-    nearby = _within(plane_a, plane_u, edge_a, edge_u, np.maximum(found.reach[tri], near))
-    parts.append((_only(_meet(cover, nearby), smooth), (-1, 1, 0, 0, 0)))   # ... nearby (a closed shape's facet within reach) ...
-    if level == 1:
-        return _events(seg, parts)
-    on = _within(plane_a, plane_u, edge_a, edge_u, near)
-    # Which way the smoothed surface faces at the point: linear in t through
-    # its barycentric coordinates.
-    side_a, side_u = value_a[4], value_u[4]
-    towards = _interval([side_a], [side_u])
-    away = _interval([-side_a], [-side_u])
-    on_front = _meet(on, towards)
-    on_back = _meet(on, away)
-    cover_on = _meet(cover, on)
-    front = found.front[tri]
-    parts += [
-        (_only(cover_on, ~smooth), (-1, 0, 0, 0, 0)),    # ... except where the segment lies on it
-        (_only(cover_on, smooth), (0, -1, 0, 0, 0)),
-        (_only(on_front, smooth), (0, 0, 1, 0, 0)),       # on the side turned towards the eye
-        (_only(on, ~smooth & front), (0, 0, 1, 0, 0)),
-        (_only(on_back, smooth), (0, 0, 0, 1, 0)),        # on the side turned away
-        (_only(on, ~smooth & ~front), (0, 0, 0, 1, 0)),
-    ]
+    if covered and nearby:
+        # Nearby: within one of its edge lengths of the triangle.
+        close = _within(plane_a, plane_u, edge_a, edge_u, np.maximum(found.reach[tri], near))
+        parts.append((_only(_meet(cover, close), smooth), (-1, 1, 0, 0, 0)))   # ... nearby (a closed shape's facet within reach) ...
+    if on:
+        # On: within `near` of the triangle. Which way the smoothed surface
+        # faces there: linear in t through its barycentric coordinates.
+        lying = _within(plane_a, plane_u, edge_a, edge_u, near)
+        side_a, side_u = value_a[4], value_u[4]
+        on_front = _meet(lying, _interval([side_a], [side_u]))
+        on_back = _meet(lying, _interval([-side_a], [-side_u]))
+        front = found.front[tri]
+        if covered:
+            cover_on = _meet(cover, lying)
+            parts += [(_only(cover_on, ~smooth), (-1, 0, 0, 0, 0)),    # ... except where the segment lies on it
+                      (_only(cover_on, smooth), (0, -1, 0, 0, 0))]
+        parts += [
+            (_only(on_front, smooth), (0, 0, 1, 0, 0)),       # on the side turned towards the eye
+            (_only(lying, ~smooth & front), (0, 0, 1, 0, 0)),
+            (_only(on_back, smooth), (0, 0, 0, 1, 0)),        # on the side turned away
+            (_only(lying, ~smooth & ~front), (0, 0, 0, 1, 0)),
+        ]
     return _events(seg, parts)
 
 
