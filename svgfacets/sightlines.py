@@ -208,9 +208,13 @@ def _point_classes(points: np.ndarray) -> np.ndarray:
     on when two different points share a hash."""
     if len(points) == 0:
         return np.zeros(0, np.int64)
-    bits = np.ascontiguousarray(points + 0.0).view(np.int64)        # (+ 0.0: -0.0 is 0.0)
-    key = bits[:, 0] * np.int64(-7046029254386353131) + bits[:, 1] * np.int64(4354685564936845319) \
-        + bits[:, 2] * np.int64(-3335678366873096957)              # wraps: a hash
+    bits = np.ascontiguousarray(points + 0.0).view(np.uint64)       # (+ 0.0: -0.0 is 0.0)
+    # A hash (wrapping arithmetic): each coordinate's high bits (the sign)
+    # folded down before it is mixed in, or (-x, -y) would meet (x, y).
+    key = np.zeros(len(points), np.uint64)
+    for axis in range(3):
+        column = bits[:, axis]
+        key = key * np.uint64(0x9E3779B97F4A7C15) + (column ^ (column >> np.uint64(29)))
     order = np.argsort(key)
     key, bits = key[order], bits[order]
     new = np.r_[True, key[1:] != key[:-1]]

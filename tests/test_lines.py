@@ -275,3 +275,57 @@ def test_nice_ticks_are_round_and_within_the_range(low, high, count):
 
 def test_tick_text():
     assert tick_text(np.array([-1.0, 0.0, 2.5])) == ["\u22121.0", "0.0", "2.5"]
+
+
+# --- the speed-ups against brute force ------------------------------------------
+
+@pytest.mark.parametrize("z", ["0", "0.3*x + 0.2*y", "0.2*x*y"])
+def test_a_line_hidden_all_along_is_one_hidden_run(z):
+    """Under a surface of many facets, segments the brute-force test finds hidden at every
+    sample come out as one hidden run each: no zero-length seen gaps where facets meet
+    (they split a dashed path and restarted its dashes)."""
+    frame = frame_of(svgfacets.surface(z=z, x=(-1, 1), y=(-1, 1), resolution=(20, 20)))
+    segments = np.array([[[-0.4, -0.3, -0.2], [0.35, 0.4, -0.2]], [[-0.35, 0.3, -0.2], [0.4, -0.35, -0.2]],
+                         [[-0.45, 0.0, -0.2], [0.45, 0.05, -0.2]]])
+    t = np.linspace(0, 1, 201)
+    points = segments[:, None, 0] + t[None, :, None] * (segments[:, None, 1] - segments[:, None, 0])
+    seen, _ = seen_by_brute_force(frame, points.reshape(-1, 3), 0.5 / frame.view.zoom)
+    assert not seen.any()
+    pieces = sightlines.cut(segments, 0.25, frame)
+    assert list(pieces.segment) == [0, 1, 2] and not pieces.seen.any()
+    scene = svgfacets.Scene([svgfacets.surface(z=z, x=(-1, 1), y=(-1, 1), resolution=(20, 20)),
+                             line(segments[0], hidden="dashed")], canvas=svgfacets.Canvas(width=200, height=200))
+    dashed = [m for m in svgfacets.strokes.overlay(svgfacets.prepare(scene)).marks if m.dash]
+    assert len(dashed) == 1 and dashed[0].d.count("M") == 1
+
+
+def test_box_pairs_are_the_overlapping_boxes():
+    """Every pair of overlapping boxes once (touching counts; points; a third coordinate
+    tested too), against all pairs tested one by one."""
+    from svgfacets.pairs import box_pairs
+    rng = np.random.default_rng(7)
+    for dims in (2, 3):
+        for _ in range(20):
+            na, nb = rng.integers(1, 60, 2)
+            low_a = rng.random((na, dims)) * 10
+            high_a = low_a + rng.random((na, dims)) ** 4 * 6 * (rng.random((na, 1)) > 0.2)     # some points
+            low_b = np.round(rng.random((nb, dims)) * 10, 1)
+            high_b = low_b + np.round(rng.random((nb, dims)) ** 2 * 4, 1)
+            i, j = box_pairs(low_a, high_a, low_b, high_b)
+            expected = {(a, b) for a in range(na) for b in range(nb)
+                        if np.all(low_a[a] <= high_b[b]) and np.all(low_b[b] <= high_a[a])}
+            assert len(i) == len(expected) and set(zip(i.tolist(), j.tolist())) == expected
+            assert np.all(np.diff(i) >= 0)
+
+
+def test_point_classes_are_exact_equality():
+    """The hashed labels of corner points group exactly the equal points (-0.0 is 0.0;
+    mirrored points, which share a naive hash of the bits, stay apart), against all
+    pairs compared one by one."""
+    rng = np.random.default_rng(3)
+    base = rng.random((40, 3)) - 0.5
+    points = np.concatenate([base, base * [-1, -1, 1], base * [-1, 1, -1], base[:10], np.zeros((3, 3)),
+                             -np.zeros((2, 3)), base[:5] + 1e-16])
+    label = sightlines._point_classes(points)
+    same = (points[:, None, :] == points[None, :, :]).all(axis=2)
+    assert np.array_equal(label[:, None] == label[None, :], same)
