@@ -31,7 +31,10 @@ ends (no loop over segments or facets):
 
 ``snap`` is in px (converted to scene units through the zoom). The
 candidate pairs come from :func:`svgfacets.pairs.box_pairs` (a grid of
-cells the size of a typical facet), boxes widened by ``snap``.
+cells the size of a typical facet) against each facet's screen box, then
+each of its triangles whose own box the segment's (widened by ``snap``)
+meets; pairs whose depth ranges show they can add nothing, or only a
+cover, are settled before any interval is made (:func:`_settle`).
 """
 
 from __future__ import annotations
