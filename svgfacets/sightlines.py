@@ -31,7 +31,10 @@ ends (no loop over segments or facets):
 
 ``snap`` is in px (converted to scene units through the zoom). The
 candidate pairs come from :func:`svgfacets.pairs.box_pairs` (a grid of
-cells the size of a typical facet), boxes widened by ``snap``.
+cells the size of a typical facet) against each facet's screen box, then
+each of its triangles whose own box the segment's (widened by ``snap``)
+meets; pairs whose depth ranges show they can add nothing, or only a
+cover, are settled before any interval is made (:func:`_settle`).
 """
 
 from __future__ import annotations
@@ -66,16 +69,35 @@ class Pieces:
 
 @dataclass
 class Occluders:
-    """Triangles (world and screen corners, normals) and the ground, ready to cut segments."""
+    """The frame's facets as triangles, and the ground, ready to cut segments.
 
-    world: np.ndarray        # (T, 3, 3)
-    screen: np.ndarray       # (T, 3, 2) px
-    normal: np.ndarray       # (T, 3) unit, towards the side seen (front) or outwards (back)
+    Each triangle carries the linear forms every pair evaluates (so that no
+    pair recomputes them), coordinates first so that a pair's gather gives
+    contiguous rows: ``forms (5, 4, T)``, form ``k`` giving for a
+    view-space point ``p`` the value ``forms[k, :3] . p - forms[k, 3]``:
+    its signed distance from the plane (towards the side seen for a front
+    triangle, outwards for a back one), its distances inside the three
+    edges in the plane (edge ``k`` from corner ``k`` to ``k + 1``), and the
+    facing of the smoothed normal there (``normal . eye``, linear through
+    the barycentric coordinates; closed shapes' corner normals are smoothed
+    across shallow edges); ``edges (3, 3, T)`` the same for the screen
+    edges at a screen point (``>= 0`` inside, scaled by twice the area).
+    """
+
+    forms: np.ndarray        # (5, 4, T): plane, three edges, smoothed facing
+    edges: np.ndarray        # (3, 3, T): screen edges
+    ahead: np.ndarray        # (T,) normal . eye
     front: np.ndarray        # (T,) bool: facing the eye (or two-sided)
     closed: np.ndarray       # (T,) bool: of a closed shape
-    facing: np.ndarray       # (T, 3) corner normals . eye (closed shapes: smoothed across shallow edges)
+    covers: np.ndarray       # (T,) bool: can hide what lies behind (front, not edge-on)
     reach: np.ndarray        # (T,) longest edge
-    ground: np.ndarray | None = None    # (k, 3) world corners
+    depth: np.ndarray        # (2, T) nearest and farthest corner depth
+    box: np.ndarray          # (4, T) least x and y of the screen corners, then greatest
+    spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
+                             # may lie from the triangle, per unit of d
+    cells: tuple             # (C,) first triangle and triangle count of each facet kept
+    cell_box: tuple          # (C, 2) lowest and highest screen corner of each
+    ground: np.ndarray | None = None    # (k, 3) view-space corners
 
 
 #: Corners whose facets' normals differ by less than this (degrees) share a
@@ -85,33 +107,125 @@ CREASE = 30.0
 
 def occluders(frame) -> Occluders:
     """The frame's facets as triangles: front-facing (two-sided ones always) and the
-    back faces of closed shapes; degenerate triangles left out."""
+    back faces of closed shapes; degenerate triangles left out.
+
+    Worked in rows (``(3, T)`` arrays, one contiguous row per coordinate):
+    every step is a few whole-row operations.
+    """
     facets, view = frame.facets, frame.view
     corners = facets.corners
-    k = corners.shape[1]
-    fan = np.stack([np.zeros(k - 2, np.int64), np.arange(1, k - 1), np.arange(2, k)], axis=1)
-    world = corners[:, fan].reshape(-1, 3, 3)
-    owner = np.repeat(np.arange(len(corners)), k - 2)
-    cross = np.cross(world[:, 1] - world[:, 0], world[:, 2] - world[:, 0])
-    length = np.linalg.norm(cross, axis=1)
+    n, k = corners.shape[:2]
+    fans = k - 2                                  # triangles (0, i, i + 1) of each facet
+    rows = np.ascontiguousarray(corners.transpose(2, 0, 1))                    # (3, n, k)
+    labels = _point_classes(corners.reshape(-1, 3)).reshape(n, k)
+    # Triangle t = facet * fans + i: corners as rows, and their point labels.
+    tri = [np.repeat(rows[:, :, 0], fans, axis=1), rows[:, :, 1:k - 1].reshape(3, -1), rows[:, :, 2:].reshape(3, -1)]
+    vertex = [np.repeat(labels[:, 0], fans), labels[:, 1:k - 1].ravel(), labels[:, 2:].ravel()]
+    owner = np.repeat(np.arange(n), fans)
+    cross = _cross(tri[1] - tri[0], tri[2] - tri[0])
+    length = np.sqrt(_dot(cross, cross))
     keep = length > (frame.tolerance ** 2)
-    world, owner, cross, length = world[keep], owner[keep], cross[keep], length[keep]
-    flip = np.where(np.einsum("ij,ij->i", cross, facets.normal[owner]) < 0, -1.0, 1.0)[:, None]
-    cross *= flip
-    normal = cross / length[:, None]
-    front = facets.two_sided[owner] | (facets.normal[owner] @ view.eye > 1e-12)
+    tri, vertex = [c[:, keep] for c in tri], [v[keep] for v in vertex]
+    owner, cross, length = owner[keep], cross[:, keep], length[keep]
+    facet_normal = facets.normal[owner].T
+    cross *= np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0)
+    normal = cross / length
+    towards = facets.normal @ view.eye > 1e-12
+    front = (facets.two_sided | towards)[owner]
     closed = ~facets.two_sided[owner]
-    # Smoothed corner normals: the area-weighted mean over the corners at one point.
-    vertex = same_points(world.reshape(-1, 3))
-    summed = np.zeros((int(vertex.max()) + 1 if len(vertex) else 0, 3))
-    np.add.at(summed, vertex, np.repeat(cross, 3, axis=0))
-    smooth = summed[vertex] / np.maximum(np.linalg.norm(summed[vertex], axis=1, keepdims=True), 1e-300)
-    own = np.repeat(normal, 3, axis=0)
-    shallow = np.einsum("ij,ij->i", smooth, own) > np.cos(np.radians(CREASE))
-    corner_normal = np.where(shallow[:, None], smooth, own).reshape(-1, 3, 3)
-    reach = np.linalg.norm(world - np.roll(world, -1, axis=1), axis=2).max(axis=1)
-    ground = getattr(frame, "ground", None)          # in view space, like the facets
-    return Occluders(world, view.project(world), normal, front, closed, corner_normal @ view.eye, reach, ground)
+    eye = view.eye[:, None]
+    # Smoothed corner normals: the area-weighted mean over the corners at one
+    # point (summed in triangle order, corner by corner: np.add.at's order).
+    every = np.stack(vertex, axis=1).ravel()
+    count = int(every.max()) + 1 if len(every) else 0
+    summed = np.stack([np.bincount(every, np.repeat(cross[axis], 3), minlength=count) for axis in range(3)])
+    unit = summed / np.maximum(np.sqrt(_dot(summed, summed)), 1e-300)
+    facing = []
+    for corner in range(3):
+        smooth = unit[:, vertex[corner]]
+        shallow = _dot(smooth, normal) > np.cos(np.radians(CREASE))
+        facing.append(_dot(np.where(shallow, smooth, normal), eye))
+    side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]               # edge k: corner k to k + 1
+    lengths = [np.sqrt(_dot(e, e)) for e in side]
+    reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
+    inward = []
+    for e in side:
+        v = _cross(normal, e)
+        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
+    inward_offset = [_dot(inward[j], tri[j]) for j in range(3)]
+    forms = np.empty((5, 4, len(length)))
+    forms[0, :3], forms[0, 3] = normal, _dot(normal, tri[0])
+    forms[4] = 0.0
+    for j in range(3):
+        height = _dot(inward[j], tri[(j + 2) % 3] - tri[j])
+        weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
+        forms[1 + j, :3], forms[1 + j, 3] = inward[j], inward_offset[j]
+        forms[4, :3] += weight * inward[j]
+        forms[4, 3] += weight * inward_offset[j]
+    # Screen corners (by view.project, as the segments are), edges, boxes.
+    screen = [view.project(c.T).T for c in tri]
+    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
+    area = sedge[0][0] * (screen[2][1] - screen[0][1]) - sedge[0][1] * (screen[2][0] - screen[0][0])
+    sign = np.sign(area)
+    edges = np.empty((3, 3, len(length)))
+    for j in range(3):
+        edges[j, 0], edges[j, 1] = -sign * sedge[j][1], sign * sedge[j][0]
+        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
+    ahead = _dot(normal, eye)
+    depth = [view.depth(c.T) for c in tri]
+    # A point within d of the plane and inside every edge pushed out by d lies
+    # in the triangle grown about its incentre, whose corners move out by
+    # d / sin(half the corner's angle), and off the plane by d at most.
+    half_sine = None
+    for j in range(3):
+        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
+        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
+        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    box = np.stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis])
+                    for pick in (np.minimum, np.maximum) for axis in range(2)])
+    first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
+    return Occluders(
+        forms=forms, edges=edges, ahead=ahead, front=front, closed=closed,
+        covers=front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12), reach=reach,
+        depth=np.stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
+        box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
+        cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
+        if len(first) else (box[:2].T, box[2:].T),
+        spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6,
+        ground=getattr(frame, "ground", None))           # in view space, like the facets
+
+
+def _dot(a, b):
+    """Row-wise dot products of ``(3, m)`` rows (or a ``(3, 1)`` column)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b):
+    """Row-wise cross products of ``(3, m)`` rows."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _point_classes(points: np.ndarray) -> np.ndarray:
+    """``(n,) int``: equal labels for equal points (exact coordinates), by one sort of a hash
+    of their bits; as :func:`same_points` (other numbers), which it falls back
+    on when two different points share a hash."""
+    if len(points) == 0:
+        return np.zeros(0, np.int64)
+    bits = np.ascontiguousarray(points + 0.0).view(np.uint64)       # (+ 0.0: -0.0 is 0.0)
+    # A hash (wrapping arithmetic): each coordinate's high bits (the sign)
+    # folded down before it is mixed in, or (-x, -y) would meet (x, y).
+    key = np.zeros(len(points), np.uint64)
+    for axis in range(3):
+        column = bits[:, axis]
+        key = key * np.uint64(0x9E3779B97F4A7C15) + (column ^ (column >> np.uint64(29)))
+    order = np.argsort(key)
+    key, bits = key[order], bits[order]
+    new = np.r_[True, key[1:] != key[:-1]]
+    if np.any(~new[1:] & np.any(bits[1:] != bits[:-1], axis=1)):
+        return same_points(points)
+    label = np.empty(len(points), np.int64)
+    label[order] = np.cumsum(new) - 1
+    return label
 
 
 def same_points(points: np.ndarray) -> np.ndarray:
@@ -134,6 +248,12 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     False, against the facets as drawn (the facets' own edges: on a facet
     turned away is hidden, on one turned towards the eye is not). A segment
     whose ends coincide is a point: one run, seen or not.
+
+    Candidate pairs far apart in depth are settled before any interval is
+    made: a segment can be *on* a triangle only within ``near`` times the
+    triangle's ``spread`` of its depth range, and *nearby* within its reach
+    times that; beyond, a front triangle can only cover it, and a back one
+    does nothing.
     """
     view, tolerance = frame.view, frame.tolerance
     found = occluders(frame) if found is None else found
@@ -144,25 +264,74 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     smooth = np.broadcast_to(np.asarray(smooth, dtype=bool), (count,))
     near = snap / view.zoom                                         # scene units
     screen = view.project(segments)                                # (S, 2, 2)
-    low, high = screen.min(axis=1), screen.max(axis=1)
+    low, high = np.minimum(screen[:, 0], screen[:, 1]), np.maximum(screen[:, 0], screen[:, 1])
     widen = np.asarray(snap, dtype=float)[:, None] + 1e-9 * (1.0 + np.abs(screen).max())
-    seg, tri = box_pairs(low - widen, high + widen, found.screen.min(axis=1), found.screen.max(axis=1))
+    # Pairs of a segment and a facet's box, then of the segment and each of
+    # the facet's triangles whose own box it meets (half the boxes to sort).
+    low, high = low - widen, high + widen
+    seg, cell = box_pairs(low, high, *found.cell_box)
+    first, many = found.cells
+    many = many[cell]
+    seg = np.repeat(seg, many)
+    tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
+    meet = np.ones(len(seg), dtype=bool)
+    for axis in range(2):
+        meet &= (np.take(found.box[axis], tri) <= np.take(high[:, axis], seg))
+        meet &= (np.take(low[:, axis], seg) <= np.take(found.box[2 + axis], tri))
+    seg, tri = seg[meet], tri[meet]
+    # Each segment as rows (coordinates first, so that a gather gives
+    # contiguous rows): its start and step in view space, then on screen.
+    rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
+                           screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
+    seg, tri, close, nearby, covers = _settle(segments, near, smooth, found, seg, tri, view)
     events = [_bounds(count)]
-    for start in range(0, len(seg), CHUNK):
-        s, t = seg[start:start + CHUNK], tri[start:start + CHUNK]
-        events.append(_pair_events(segments[s], screen[s], near[s], smooth[s], s, found, t, view.eye, tolerance))
+    hides = found.covers[tri]
+    for parts, pick in (((True, True, True), close & hides), ((False, False, True), close & ~hides),
+                        ((True, True, False), nearby), ((True, False, False), covers)):
+        s_all, t_all = seg[pick], tri[pick]
+        for start in range(0, len(s_all), CHUNK):
+            s, t = s_all[start:start + CHUNK], t_all[start:start + CHUNK]
+            events.append(_pair_events(np.take(rows, s, axis=1), near[s], smooth[s], s, found, t, tolerance, *parts))
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
     return _sweep(events)
 
 
-def _interval(alpha: np.ndarray, beta: np.ndarray):
-    """Where ``alpha + beta t >= 0`` for every column, within [0, 1]: ``lo, hi, nonempty``."""
+def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
+    """Candidate pairs that can add anything, and what they can add:
+    ``seg, tri`` and three masks: every part (``close``: the segment may lie
+    on the triangle), covered and nearby only, covered only.
+
+    A segment can be on a triangle only where their depth ranges lie within
+    ``near`` times the triangle's ``spread``, and nearby within its reach
+    times that; beyond, a front triangle can only cover it, and a back one
+    adds nothing.
+    """
+    depth = view.depth(segments)
+    gap = np.maximum(np.maximum(np.take(found.depth[0], tri) - np.take(np.maximum(depth[:, 0], depth[:, 1]), seg),
+                                np.take(np.minimum(depth[:, 0], depth[:, 1]), seg) - np.take(found.depth[1], tri)), 0.0)
+    spread = found.spread[tri]
+    distance = near[seg]
+    close = gap <= distance * spread
+    covers = ~close & found.covers[tri]
+    nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], distance) * spread)
+    useful = close | covers
+    return seg[useful], tri[useful], close[useful], nearby[useful], (covers & ~nearby)[useful]
+
+
+def _interval(alpha, beta):
+    """Where ``alpha[k] + beta[k] t >= 0`` for every ``k``, within [0, 1]: ``lo, hi, nonempty``.
+
+    ``alpha``, ``beta``: sequences of ``(m,)`` rows (one per half-line; a
+    row each keeps every operation on contiguous arrays).
+    """
+    lo, hi, held = 0.0, 1.0, True
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = -alpha / beta
-    lo = np.max(np.where(beta > 0, ratio, 0.0), axis=1, initial=0.0)
-    hi = np.min(np.where(beta < 0, ratio, 1.0), axis=1, initial=1.0)
-    held = np.all((beta != 0) | (alpha >= 0), axis=1)
+        for a, b in zip(alpha, beta):
+            ratio = -a / b
+            lo = np.maximum(lo, np.where(b > 0, ratio, 0.0))
+            hi = np.minimum(hi, np.where(b < 0, ratio, 1.0))
+            held = held & ((b != 0) | (a >= 0))
     return lo, hi, held & (lo < hi)
 
 
@@ -172,64 +341,71 @@ def _meet(first, second):
     return lo, hi, first[2] & second[2] & (lo < hi)
 
 
-def _within(a, u, q, n, inward, distance):
-    """Where ``a + t u`` lies within ``distance`` of triangle ``q``'s plane and of its edges, in its plane."""
-    plane_a = np.einsum("md,md->m", n, a - q[:, 0])
-    plane_u = np.einsum("md,md->m", n, u)
-    edge_a = np.einsum("mkd,mkd->mk", inward, a[:, None] - q)
-    edge_u = np.einsum("mkd,md->mk", inward, u)
-    alpha = np.column_stack([plane_a + distance, distance - plane_a, edge_a + distance[:, None]])
-    beta = np.column_stack([plane_u, -plane_u, edge_u])
-    return _interval(alpha, beta), (plane_a, plane_u, edge_a, edge_u)
+def _within(plane_a, plane_u, edge_a, edge_u, distance):
+    """Where ``a + t u`` lies within ``distance`` of a triangle's plane and of its edges, in its plane."""
+    return _interval([plane_a + distance, distance - plane_a, *(e + distance for e in edge_a)],
+                     [plane_u, -plane_u, *edge_u])
 
 
-def _pair_events(world, screen, near, curved, seg, found: Occluders, tri, eye, tolerance):
-    """The sweep events of candidate pairs (segment ``seg[i]``, triangle ``tri[i]``)."""
-    a, u = world[:, 0], world[:, 1] - world[:, 0]
-    q, n = found.world[tri], found.normal[tri]
-    front, closed = found.front[tri], found.closed[tri]
-    edge = np.roll(q, -1, axis=1) - q
-    inward = np.cross(n[:, None, :], edge)
-    inward /= np.maximum(np.linalg.norm(inward, axis=2, keepdims=True), 1e-300)
-    # On: within `near` of the triangle; nearby: within one of its edge lengths.
-    on, (plane_a, plane_u, edge_a, edge_u) = _within(a, u, q, n, inward, near)
-    nearby, _ = _within(a, u, q, n, inward, np.maximum(found.reach[tri], near))
-    # Which way the smoothed surface faces at the point: linear in t through
-    # its barycentric coordinates (edge distances over the heights).
-    height = np.einsum("mkd,mkd->mk", inward, np.roll(q, -2, axis=1) - q)
-    height = np.where(np.abs(height) > 0, height, 1.0)
-    facing = np.roll(found.facing[tri], -2, axis=1)          # the corner opposite each edge
-    side_a = (edge_a / height * facing).sum(axis=1)
-    side_u = (edge_u / height * facing).sum(axis=1)
-    towards = _interval(side_a[:, None], side_u[:, None])
-    away = _interval(-side_a[:, None], -side_u[:, None])
-    on_front = _meet(on, towards)
-    on_back = _meet(on, away)
-    # Covers: inside in screen, and the plane nearer along the view ray.
-    qs = found.screen[tri]
-    start, step = screen[:, 0], screen[:, 1] - screen[:, 0]
-    sedge = np.roll(qs, -1, axis=1) - qs
-    area = _cross2(qs[:, 1] - qs[:, 0], qs[:, 2] - qs[:, 0])
-    sign = np.sign(area)[:, None]
-    ahead = n @ eye
-    way = np.where(ahead < 0, -1.0, 1.0)
-    alpha = np.column_stack([sign * _cross2(sedge, start[:, None] - qs), -way * plane_a - tolerance * np.abs(ahead)])
-    beta = np.column_stack([sign * _cross2(sedge, step[:, None]), -way * plane_u])
-    cover = list(_interval(alpha, beta))
-    cover[2] &= front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
-    cover_on = _meet(cover, on)
-    smooth = closed & curved
-    cover_nearby = _only(_meet(cover, nearby), smooth)
-    parts = [
-        (cover, (1, 0, 0, 0, 0)),              # far: covered by a front triangle ...
-        (cover_nearby, (-1, 1, 0, 0, 0)),      # ... nearby (a closed shape's facet within reach) ...
-        (_only(cover_on, ~smooth), (-1, 0, 0, 0, 0)),    # ... except where the segment lies on it
-        (_only(cover_on, smooth), (0, -1, 0, 0, 0)),
-        (_only(on_front, smooth), (0, 0, 1, 0, 0)),       # on the side turned towards the eye
-        (_only(on, ~smooth & front), (0, 0, 1, 0, 0)),
-        (_only(on_back, smooth), (0, 0, 0, 1, 0)),        # on the side turned away
-        (_only(on, ~smooth & ~front), (0, 0, 0, 1, 0)),
-    ]
+def _values(forms, points, offsets=True):
+    """Each form of ``forms (k, d [+ 1], m)`` at ``points`` (``d`` rows of ``(m,)``): ``k`` rows."""
+    values = []
+    for form in forms:
+        value = form[0] * points[0]
+        for axis in range(1, len(points)):
+            value += form[axis] * points[axis]
+        values.append(value - form[len(points)] if offsets else value)
+    return values
+
+
+def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, covered=True, nearby=True, on=True):
+    """The sweep events of candidate pairs (segment ``seg[i]``, triangle ``tri[i]``).
+
+    ``ends (10, m)``: each pair's segment start and step in view space,
+    then on screen, as rows. ``covered``, ``nearby``, ``on``: which parts
+    the pairs can have (:func:`_settle`): a triangle that hides nothing
+    can only be lain on; one the segment is not on can only cover it, and
+    be nearby.
+    """
+    a, u, start, step = ends[0:3], ends[3:6], ends[6:8], ends[8:10]
+    rows = [0] + ([1, 2, 3] if nearby or on else []) + ([4] if on else [])
+    forms = np.take(found.forms[rows], tri, axis=2)
+    value_a, value_u = _values(forms, a), _values(forms, u, offsets=False)
+    plane_a, plane_u = value_a[0], value_u[0]
+    smooth = found.closed[tri] & curved
+    parts = []
+    if covered:
+        # Covers: inside in screen, and the plane nearer along the view ray.
+        edges = np.take(found.edges, tri, axis=2)
+        ahead = found.ahead[tri]
+        way = np.where(ahead < 0, -1.0, 1.0)
+        cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
+                               [*_values(edges, step, offsets=False), -way * plane_u]))
+        cover[2] &= found.covers[tri]
+        parts.append((cover, (1, 0, 0, 0, 0)))          # far: covered by a front triangle ...
+    edge_a, edge_u = value_a[1:4], value_u[1:4]
+    if covered and nearby:
+        # Nearby: within one of its edge lengths of the triangle.
+        close = _within(plane_a, plane_u, edge_a, edge_u, np.maximum(found.reach[tri], near))
+        parts.append((_only(_meet(cover, close), smooth), (-1, 1, 0, 0, 0)))   # ... nearby (a closed shape's facet within reach) ...
+    if on:
+        # On: within `near` of the triangle. Which way the smoothed surface
+        # faces there: linear in t through its barycentric coordinates.
+        lying = _within(plane_a, plane_u, edge_a, edge_u, near)
+        side_a, side_u = value_a[4], value_u[4]
+        on_front = _meet(lying, _interval([side_a], [side_u]))
+        on_back = _meet(lying, _interval([-side_a], [-side_u]))
+        front = found.front[tri]
+        if covered:
+            cover_on = _meet(cover, lying)
+            parts += [(_only(cover_on, ~smooth), (-1, 0, 0, 0, 0)),    # ... except where the segment lies on it
+                      (_only(cover_on, smooth), (0, -1, 0, 0, 0))]
+        parts += [
+            (_only(on_front, smooth), (0, 0, 1, 0, 0)),       # on the side turned towards the eye
+            (_only(lying, ~smooth & front), (0, 0, 1, 0, 0)),
+            (_only(on_back, smooth), (0, 0, 0, 1, 0)),        # on the side turned away
+            (_only(lying, ~smooth & ~front), (0, 0, 0, 1, 0)),
+        ]
     return _events(seg, parts)
 
 
@@ -261,7 +437,7 @@ def _ground_events(world, screen, near, ground: np.ndarray, view):
     height_u = (world[seg, 1] - world[seg, 0]) @ plane
     alpha = np.column_stack([sign * _cross2(sedge, start[:, None] - q), -height_a - near[seg]])
     beta = np.column_stack([sign * _cross2(sedge, step[:, None]), -height_u])
-    lo, hi, inside = _interval(alpha, beta)
+    lo, hi, inside = _interval(alpha.T, beta.T)
     weight = sign[:, 0].astype(np.int64)
     return _events(seg, [((lo, hi, inside & (weight > 0)), (0, 0, 0, 0, 1)),
                          ((lo, hi, inside & (weight < 0)), (0, 0, 0, 0, -1))])
@@ -271,22 +447,30 @@ def _cross2(a, b):
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+#: The weights events carry, as codes into this table: 0 for none, then
+#: each weight of :func:`_pair_events` and :func:`_ground_events` (odd) and
+#: its negation (even), the interval's start and end.
+_WEIGHTS = [(1, 0, 0, 0, 0), (-1, 1, 0, 0, 0), (-1, 0, 0, 0, 0), (0, -1, 0, 0, 0),
+            (0, 0, 1, 0, 0), (0, 0, 0, 1, 0), (0, 0, 0, 0, 1), (0, 0, 0, 0, -1)]
+_TABLE = np.array([(0,) * CHANNELS] + [v for w in _WEIGHTS for v in (w, tuple(-x for x in w))], dtype=np.int32)
+
+
 def _events(seg, parts):
-    """Interval starts (+weights) and ends (-weights): ``(segment, t, weights (e, 4))``."""
-    segs, ts, weights = [], [], []
+    """Interval starts and ends: ``(segment, t, weight code)`` (codes into ``_TABLE``)."""
+    segs, ts, codes = [], [], []
     for (lo, hi, mask), weight in parts:
         picked = np.flatnonzero(mask)
-        w = np.asarray(weight, dtype=np.int64)
+        code = 2 * _WEIGHTS.index(weight) + 1
         segs += [seg[picked], seg[picked]]
         ts += [lo[picked], hi[picked]]
-        weights += [np.broadcast_to(w, (len(picked), CHANNELS)), np.broadcast_to(-w, (len(picked), CHANNELS))]
-    return np.concatenate(segs), np.concatenate(ts), np.concatenate(weights)
+        codes += [np.full(len(picked), code, np.int8), np.full(len(picked), code + 1, np.int8)]
+    return np.concatenate(segs), np.concatenate(ts), np.concatenate(codes)
 
 
 def _bounds(count: int):
     """Each segment's ends, as events of no weight."""
     seg = np.repeat(np.arange(count), 2)
-    return seg, np.tile([0.0, 1.0], count), np.zeros((2 * count, CHANNELS), np.int64)
+    return seg, np.tile([0.0, 1.0], count), np.zeros(2 * count, np.int8)
 
 
 def _sweep(events) -> Pieces:
@@ -294,18 +478,49 @@ def _sweep(events) -> Pieces:
     events = [e for e in events if e is not None]
     seg = np.concatenate([e[0] for e in events])
     t = np.clip(np.concatenate([e[1] for e in events]), 0.0, 1.0)
-    weights = np.concatenate([e[2] for e in events])
-    order = np.lexsort((t, seg))
-    seg, t, weights = seg[order], t[order], weights[order]
-    level = np.cumsum(weights, axis=0)       # every segment's weights sum to zero
-    far, nearby, on_front, on_back, ground = level.T
+    code = np.concatenate([e[2] for e in events])
+    # One float key sorts by segment, then t (rounding keeps its order, and
+    # equal keys of unequal t are caught: then the two-key sort).
+    order = np.argsort(seg + 0.5 * t)
+    sorted_seg, sorted_t = seg[order], t[order]
+    if not np.all((sorted_seg[1:] != sorted_seg[:-1]) | (sorted_t[1:] >= sorted_t[:-1])):
+        order = np.lexsort((t, seg))
+        sorted_seg, sorted_t = seg[order], t[order]
+    seg, t, code = sorted_seg, sorted_t, code[order]
+    # Every segment's weights sum to zero: one running sum per channel.
+    far, nearby, on_front, on_back, ground = (np.cumsum(column[code]) for column in _TABLE.T)
     hidden = (far > 0) | (((nearby > 0) | (on_back > 0)) & (on_front == 0)) | (ground != 0)
     # Run i goes from event i to event i + 1 of the same segment, in the state after event i.
     keep = (seg[:-1] == seg[1:]) & (t[1:] > t[:-1])
     index = np.flatnonzero(keep)
     run_seg, t0, t1, seen = seg[index], t[index], t[index + 1], ~hidden[index]
+    seen = _absorb_slivers(run_seg, t1 - t0, seen)
     # Merge neighbouring runs of one segment in the same state.
     new = np.r_[True, (run_seg[1:] != run_seg[:-1]) | (seen[1:] != seen[:-1])]
     starts = np.flatnonzero(new)
     ends = np.r_[starts[1:], len(run_seg)] - 1
     return Pieces(run_seg[starts], t0[starts], t1[ends], seen[starts])
+
+
+#: Runs shorter than this (a fraction of their segment) are rounding, not
+#: geometry: where two facets share an edge, the one's interval may end a
+#: few ulps before the other's begins.
+SLIVER = 1e-9
+
+
+def _absorb_slivers(segment, length, seen):
+    """``seen`` with each run shorter than :data:`SLIVER` taking its segment's previous
+    longer run's state (or, at the segment's start, the next one's), so that
+    the merge joins it: a sliver would break a path (and restart its dashes)."""
+    short = length < SLIVER
+    if not short.any():
+        return seen
+    position = np.arange(len(seen))
+    before = np.maximum.accumulate(np.where(short, -1, position))
+    after = np.minimum.accumulate(np.where(short, len(seen), position)[::-1])[::-1]
+    use_before = short & (before >= 0) & (segment[np.maximum(before, 0)] == segment)
+    use_after = short & ~use_before & (after < len(seen)) & (segment[np.minimum(after, len(seen) - 1)] == segment)
+    seen = seen.copy()
+    seen[use_before] = seen[before[use_before]]
+    seen[use_after] = seen[after[use_after]]
+    return seen
