@@ -18,6 +18,15 @@ drawn behind) shows through the antialiased shared edge of two polygons
 leaves it.
 
 Transparent pixels are composited over white first (what a page shows).
+
+On the canvas's border the 3 x 3 neighbourhood reaches past the picture:
+the crisp raster is then drawn with a margin around the canvas (the root's
+size and ``viewBox`` grown), so that a polygon's edge in the last pixel
+column, whose colour the crisp raster shows only beyond the canvas, is not
+counted as a seam (it was: 10 of the 10 pixels the rule found on gallery
+figure 51, ``tests/test_seams_surfaces.py``). Where nothing is drawn in the
+margin, or the SVG's size is not given in px, the border pixel's own
+crisp colour stands in for the pixels beyond it, as the rule first did.
 """
 
 from __future__ import annotations
@@ -91,14 +100,77 @@ def _rasters(svg_text, scale):
     sharp = over_white(crisp(svg_text), scale)
     if sharp.shape != smooth.shape:
         raise ValueError(f"crisp raster is {sharp.shape}, antialiased {smooth.shape}")
-    return (smooth, *_crisp_range(sharp))
+    return (smooth, *_crisp_range(sharp, _beyond(svg_text, scale, sharp)))
 
 
-def _crisp_range(sharp):
+def _crisp_range(sharp, padded=None):
+    """Channel-wise min and max over each pixel's 3 x 3 neighbourhood; ``padded
+    (h + 2, w + 2, 3)``, where given, holds the crisp pixels around the picture."""
     h, w = sharp.shape[:2]
-    padded = np.pad(sharp, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    if padded is None:
+        padded = np.pad(sharp, ((1, 1), (1, 1), (0, 0)), mode="edge")
     windows = [padded[dy:dy + h, dx:dx + w] for dy in range(3) for dx in range(3)]
     return np.minimum.reduce(windows), np.maximum.reduce(windows)
+
+
+def _beyond(svg_text, scale, sharp):
+    """``(h + 2, w + 2, 3)``: ``sharp`` with the crisp raster's pixels just past the canvas around it
+    (the edge pixel where nothing is drawn there), or ``None`` where the margin cannot be drawn."""
+    text = svg_text.decode("utf-8") if isinstance(svg_text, bytes) else svg_text
+    margin = 1.0 / scale if scale < 1 else 1.0       # px: at least one raster pixel
+    step = margin * scale
+    if abs(step - round(step)) > 1e-9:
+        return None
+    step = int(round(step))
+    grown = _grown(crisp(text), margin)
+    if grown is None:
+        return None
+    rgba = rasterize(grown, scale=scale)
+    h, w = sharp.shape[:2]
+    if rgba.shape[:2] != (h + 2 * step, w + 2 * step):
+        return None
+    rgba = rgba.astype(np.float64)
+    alpha = rgba[..., 3:4] / 255.0
+    full = rgba[..., :3] * alpha + 255.0 * (1.0 - alpha)
+    if not np.array_equal(full[step:step + h, step:step + w], sharp):
+        return None                                 # the grown viewBox moved the picture
+    rows = np.r_[step - 1, step:step + h, step + h]
+    columns = np.r_[step - 1, step:step + w, step + w]
+    ring = full[np.ix_(rows, columns)]
+    drawn = rgba[np.ix_(rows, columns)][..., 3] > 0
+    edge = np.pad(sharp, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    return np.where(drawn[..., None], ring, edge)
+
+
+_LENGTH = r'\s{0}\s*=\s*"\s*([0-9.eE+-]+)\s*(px)?\s*"'
+
+
+def _grown(text, margin: float):
+    """``text`` with its root's width, height and viewBox grown by ``margin`` px on every side,
+    or ``None`` when its size is not given in px (or its viewBox cannot be read)."""
+    match = re.search(r"<svg\b[^>]*>", text)
+    tag = match.group(0)
+    sizes = [re.search(_LENGTH.format(key), tag) for key in ("width", "height")]
+    if not all(sizes):
+        return None
+    width, height = (float(size.group(1)) for size in sizes)
+    box = re.search(r'\sviewBox\s*=\s*"([^"]*)"', tag)
+    if box is None:
+        x, y, box_width, box_height = 0.0, 0.0, width, height
+    else:
+        values = re.split(r"[\s,]+", box.group(1).strip())
+        if len(values) != 4:
+            return None
+        x, y, box_width, box_height = (float(v) for v in values)
+    if width <= 0 or height <= 0:
+        return None
+    sx, sy = box_width / width, box_height / height
+    new = re.sub(_LENGTH.format("width"), f' width="{width + 2 * margin!r}"', tag, count=1)
+    new = re.sub(_LENGTH.format("height"), f' height="{height + 2 * margin!r}"', new, count=1)
+    view = (f'viewBox="{x - margin * sx!r} {y - margin * sy!r} '
+            f'{box_width + 2 * margin * sx!r} {box_height + 2 * margin * sy!r}"')
+    new = re.sub(r'\sviewBox\s*=\s*"[^"]*"', "", new).replace("<svg", f"<svg {view}", 1)
+    return text[:match.start()] + new + text[match.end():]
 
 
 def _outside(smooth, low, high, levels):
