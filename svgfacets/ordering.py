@@ -10,7 +10,8 @@ import numpy as np
 
 from . import pairs as pairing
 from .facets import Facets
-from .geometry import clip_above, clip_halfspace
+from .geometry import clip_above, clip_halfspace, rotation, signed_area2
+from .heightfield import back_to_front
 from .occlusion import survey
 from .pairs import overlap_pairs
 from .validate import SceneError
@@ -188,6 +189,10 @@ def order(frame, facets: Facets) -> Batch:
     * one closed convex shape (``auto``): culling alone, nothing to order;
     * ``painter``: the seed's sort on each facet's mean depth;
     * ``given``: the order the shapes made the facets in;
+    * ``auto`` and ``exact`` for the facets of one height field (a grid of
+      heights over a rectilinear lattice) in a parallel view: the order of
+      its cells along the view (:func:`svgfacets.heightfield.back_to_front`),
+      no pair test;
     * ``auto`` otherwise, and ``exact``: :func:`svgfacets.visibility.exact_order`,
       proven for every overlapping pair, splitting only facets in cycles,
       after :func:`svgfacets.occlusion.survey` has left out the facets it
@@ -209,9 +214,12 @@ def order(frame, facets: Facets) -> Batch:
         name = "painter (sorted by mean depth)" if scene.order == "painter" else "given (the facets' own order)"
         return Batch(facets, free, facets.corners[kept], kept, pairs,
                      f"{name}; {int((~free).sum())} of {n} facets overlap others")
+    screen = view.project(facets.corners)
+    sequence = height_field_order(frame, facets)
+    if sequence is not None:
+        return _height_field_batch(frame, facets, screen, sequence)
     # Facets proven hidden behind others are not drawn; those proven to
     # overlap nothing need no pair test (svgfacets.occlusion).
-    screen = view.project(facets.corners)
     proof = survey(screen, view.depth(facets.corners), facets.corners, ~frame.wire[facets.shape], frame.tolerance)
     proven = int(proof.hidden.sum())
     if proven:
@@ -240,3 +248,43 @@ def order(frame, facets: Facets) -> Batch:
                  f"exact; {int((~ordered.free).sum())} of {n} facets overlap others ({ordered.pairs} pairs), "
                  f"{ordered.cyclic} in cycles, {ordered.split} split; {drawn} polygons ordered"
                  + (f"; {proven} proven hidden first" if proven else ""), occluded=proven)
+
+
+def height_field_order(frame, facets: Facets) -> np.ndarray | None:
+    """Back to front, when ``facets`` all come from one height field seen in a parallel view
+    (:mod:`svgfacets.heightfield`); else ``None``."""
+    if frame.view.perspective or len(facets) == 0 or np.any(facets.shape != facets.shape[0]):
+        return None
+    shape = frame.scene.shapes[int(facets.shape[0])]
+    grid = getattr(shape, "lattice", None)
+    if grid is None:
+        return None
+    # The grid's own frame: world = local @ R.T + center.
+    turn = rotation(shape.rotate)
+    local = (facets.corners - np.asarray(shape.center, dtype=float)) @ turn
+    direction = -frame.view.eye @ turn
+    return back_to_front(local, grid, direction, facets.palette * 256 + facets.index)
+
+
+def _height_field_batch(frame, facets: Facets, screen: np.ndarray, sequence: np.ndarray) -> Batch:
+    """The batch of a height field in its order; the overlapping pairs are still found
+    (the hidden parts are cut along them), but none is tested for depth."""
+    n = len(facets)
+    tally = pairing.Tally(pairing.pair_budget(frame.scene.pair_budget))
+    scale = max(1.0, float(np.abs(screen).max(initial=1.0)))
+    pairs = overlap_pairs(screen, slack=1e-6 * scale, tally=tally)
+    name = "height field (cells along the view)"
+    if pairs is None:
+        # The order holds without the pairs; only the cutting to visible parts is lost.
+        return Batch(facets, np.zeros(n, bool), facets.corners[sequence], sequence, None,
+                     f"{name}; over the pair budget of {tally.limit:,} for cutting hidden parts")
+    a, b = pairs
+    # Seen edge-on, a facet is a segment: it hides nothing (as in the exact order).
+    flat = 0.5 * np.abs(signed_area2(screen)) <= 1e-9 * scale
+    keep = ~flat[a] & ~flat[b]
+    a, b = a[keep], b[keep]
+    free = np.ones(n, dtype=bool)
+    free[a] = free[b] = False
+    kept = sequence[~free[sequence]]
+    return Batch(facets, free, facets.corners[kept], kept, (a, b),
+                 f"{name}; {n - int(free.sum())} of {n} facets overlap others ({len(a)} pairs)")

@@ -17,7 +17,7 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colormaps, colors, datafile, grids, meshfile, meshtools, teapot_data, values as value_data
+from . import colormaps, colors, datafile, grids, heightfield, meshfile, meshtools, teapot_data, values as value_data
 from .colormaps import COLOR_BY, Colormap
 from .colors import Color, Ramp
 from .elements import AUTO, HIDDEN, LineColor, Px
@@ -1146,6 +1146,12 @@ class Grid(_OnGrid, Shape):
 
     def corners(self) -> np.ndarray:
         return _grid_corners(self)
+
+    @property
+    def lattice(self) -> heightfield.Lattice | None:
+        """The lattice when the grid is a height field over one (1D monotone ``x`` and ``y``,
+        however given), which orders it without pair tests (:mod:`svgfacets.heightfield`); else ``None``."""
+        return heightfield.lattice(self._points, self._pieces)
 
 
 #: ``[start, end]`` of a parameter: numbers, or formulas of the params such as ``"2*pi"``.

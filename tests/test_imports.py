@@ -28,7 +28,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
-    "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids",
+    "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids", "heightfield",
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
