@@ -15,7 +15,7 @@ from .heightfield import back_to_front
 from .occlusion import survey
 from .pairs import overlap_pairs
 from .validate import SceneError
-from .visibility import TooManyPairs, exact_order
+from .visibility import TooManyPairs, exact_order, peel
 
 
 def facing(normals: np.ndarray, eye: np.ndarray) -> np.ndarray:
@@ -285,6 +285,14 @@ def _height_field_batch(frame, facets: Facets, screen: np.ndarray, sequence: np.
     a, b = a[keep], b[keep]
     free = np.ones(n, dtype=bool)
     free[a] = free[b] = False
-    kept = sequence[~free[sequence]]
+    # Only the overlapping pairs need the order: each frontier of what they
+    # leave free is drawn by colour, so that runs of one colour (one path
+    # each) are long (measured: 5 times fewer runs than the sorted cells).
+    place = np.empty(n, np.int64)
+    place[sequence] = np.arange(n)
+    first = place[a] < place[b]
+    colour = (facets.palette * 256 + facets.index).astype(np.float64)
+    # (Constraints that all follow one order have no cycle: nothing stalls.)
+    kept, _ = peel(n, np.where(first, a, b), np.where(first, b, a), np.flatnonzero(~free), -colour)
     return Batch(facets, free, facets.corners[kept], kept, (a, b),
                  f"{name}; {n - int(free.sum())} of {n} facets overlap others ({len(a)} pairs)")

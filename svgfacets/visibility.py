@@ -118,7 +118,7 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
     behind, front, crossing = _pair_constraints(corners, screen, depth_of, a, b, tolerance)
     involved = np.flatnonzero(~free)
     key = depth_of(corners).mean(axis=1)
-    order, cycles = _peel(n, behind, front, involved, key)
+    order, cycles = peel(n, behind, front, involved, key)
     pieces, parents = [], []
     cyclic = split = 0
     if len(cycles):
@@ -198,8 +198,14 @@ def _clip_halfplane(polygons, normal, offset):
 # The graph
 
 
-def _peel(n, behind, front, involved, key):
-    """Kahn's algorithm, a frontier at a time; returns (order, stalled nodes)."""
+def peel(n, behind, front, involved, key):
+    """Kahn's algorithm, a frontier at a time; returns (order, stalled nodes).
+
+    ``behind[i] -> front[i]`` (int arrays) are the constraints among the
+    facets ``involved`` (of ``n``); each frontier (the facets whose every
+    constraint is met) is drawn by decreasing ``key (n,) float``, then index.
+    The stalled nodes are those in or behind cycles.
+    """
     indegree = np.bincount(front, minlength=n)
     by_source = np.argsort(behind, kind="stable")
     sources, targets = behind[by_source], front[by_source]
