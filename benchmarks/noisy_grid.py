@@ -5,6 +5,7 @@ Run from the repository root::
     python benchmarks/noisy_grid.py /work/main .                         # the table, one run each
     python benchmarks/noisy_grid.py OLD NEW --cases 200:0 200:0.02 --rounds 3
     python benchmarks/noisy_grid.py OLD NEW --timeout 300                 # give up on a render after 300 s
+    python benchmarks/noisy_grid.py OLD NEW --cases 60:0.05 --seams       # and the seam pixels of each SVG
 
 The grid is the lead's (``/tmp/grid_prof.py N NOISE`` in the task): ``x``
 and ``y`` N values from -3 to 3, ``Z = sin(2X) cos(1.5Y) exp(-(X^2 + Y^2) / 8)
@@ -13,7 +14,8 @@ on an 800 x 600 canvas, the default camera. Each tree gets one worker process
 with ``PYTHONPATH`` set to it; for each case the driver asks the old tree, then
 the new one (one worker runs at a time), ``--rounds`` times, and prints the
 medians of the seconds, the SVG's bytes and paths, the pairs the order found,
-and the new / old ratios. A render over ``--timeout`` seconds is stopped (its
+and the new / old ratios (``--seams``: the seam pixels of the first round's
+SVGs, :func:`svgfacets.measure.seams.seam_counts`). A render over ``--timeout`` seconds is stopped (its
 worker killed and restarted) and shown as ``>timeout``.
 """
 
@@ -35,7 +37,7 @@ import numpy as np
 import svgfacets as sf
 print(json.dumps({"file": sf.__file__}), flush=True)
 for line in sys.stdin:
-    n, noise = json.loads(line)
+    n, noise, seams = json.loads(line)
     x = np.linspace(-3, 3, n); X, Y = np.meshgrid(x, x)
     rng = np.random.default_rng(1)
     Z = np.sin(X * 2) * np.cos(Y * 1.5) * np.exp(-(X**2 + Y**2) / 8) + noise * rng.standard_normal(X.shape)
@@ -44,8 +46,12 @@ for line in sys.stdin:
     started = time.perf_counter()
     text = sf.render(scene, stats=stats)
     seconds = time.perf_counter() - started
+    counts = None
+    if seams:
+        from svgfacets.measure.seams import seam_counts
+        counts = seam_counts(text)
     print(json.dumps({"seconds": seconds, "bytes": len(text), "paths": stats.paths, "facets": stats.facets,
-                      "order": stats.order}), flush=True)
+                      "order": stats.order, "seams": counts}), flush=True)
 """
 
 
@@ -64,8 +70,8 @@ class Worker:
         if not loaded.startswith(str(self.tree.resolve())):
             raise SystemExit(f"{self.tree}: the worker imported {loaded}, not this tree's package")
 
-    def render(self, n: int, noise: float, timeout: float) -> dict | None:
-        self.process.stdin.write(json.dumps([n, noise]) + "\n")
+    def render(self, n: int, noise: float, timeout: float, seams: bool) -> dict | None:
+        self.process.stdin.write(json.dumps([n, noise, seams]) + "\n")
         self.process.stdin.flush()
         ready, _, _ = select.select([self.process.stdout], [], [], timeout)
         if not ready:                       # too slow: stop this worker (ours), start a fresh one
@@ -93,6 +99,8 @@ def main(argv=None) -> int:
                         help="N:NOISE, the grid's vertices per side and the noise")
     parser.add_argument("--rounds", type=int, default=1)
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds before a render is given up")
+    parser.add_argument("--seams", action="store_true",
+                        help="also count seam pixels (svgfacets.measure.seams.seam_counts, 32 and 8 levels) of each SVG")
     args = parser.parse_args(argv)
     trees = {"old": Worker(args.old), "new": Worker(args.new)}
     print(f"old: {args.old}   new: {args.new}   rounds: {args.rounds}")
@@ -106,7 +114,7 @@ def main(argv=None) -> int:
         results = {"old": [], "new": []}
         for _ in range(args.rounds):
             for name, worker in trees.items():
-                results[name].append(worker.render(n, noise, args.timeout))
+                results[name].append(worker.render(n, noise, args.timeout, args.seams))
         cells, medians = [], {}
         for name in ("old", "new"):
             done = [r for r in results[name] if r is not None]
@@ -123,6 +131,9 @@ def main(argv=None) -> int:
         else:
             ratio = f"{'-':>9} {'-':>9}"
         print(f"{n:4d} {noise:5g} | {cells[0]} | {cells[1]} | {ratio}", flush=True)
+        if args.seams:
+            counts = [(r or {}).get("seams") for r in (results["old"][0], results["new"][0])]
+            print(f"{'':10} | seams old {counts[0]}   new {counts[1]}", flush=True)
     for worker in trees.values():
         worker.close()
     return 0
