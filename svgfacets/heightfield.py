@@ -89,8 +89,7 @@ def lattice(points: np.ndarray, pieces: np.ndarray) -> Lattice | None:
         return None
     m, n = present.shape
     diagonals = np.zeros((m - 1, n - 1), np.int8)
-    corner = np.stack([pieces[:, 0], pieces[:, 1], pieces[:, 2], pieces[:, 3]], axis=1)
-    j, i = corner // n, corner % n
+    j, i = pieces // n, pieces % n
     j0, i0 = j.min(axis=1), i.min(axis=1)
     local = (j - j0[:, None]) * 2 + (i - i0[:, None])         # 0: (j, i), 1: (j, i+1), 2: (j+1, i), 3: (j+1, i+1)
     has = np.stack([np.any(local == k, axis=1) for k in range(4)], axis=1)

@@ -188,3 +188,19 @@ def test_no_wrong_pixel_against_the_zbuffer(alpha, azimuth):
     wrong, checked = wrong_pixels_against_zbuffer(scene)
     assert checked > 1000
     assert wrong == 0
+
+
+@pytest.mark.parametrize("z, azimuth", [([[2.0, 0.0], [0.0, 2.0]], 135), ([[2.0, 0.0], [0.0, 2.0]], 315),
+                                        ([[0.0, 2.0], [2.0, 0.0]], 135), ([[0.0, 2.0], [2.0, 0.0]], 315)])
+def test_the_two_triangles_of_a_folded_cell_far_one_first(z, azimuth):
+    # One cell, high at two opposite corners (a ridge) or low there (a valley),
+    # cut along the diagonal from (0, 0) to (1, 1): its two triangles fold;
+    # seen low across the fold, one hides part of the other.
+    ridge = sf.surface(z=z, x=[0, 1], y=[0, 1])
+    assert ridge.lattice.diagonals.tolist() == [[1]]
+    scene = sf.Scene([ridge], camera=sf.Camera(alpha=10, azimuth=azimuth))
+    screen, depth, free = drawn_in_order(scene)
+    assert len(screen) == 2 and not free.any()          # they overlap on screen
+    wrong, _, overlaps = brute_force_errors(screen, depth, free)
+    assert overlaps > 100 and wrong == 0
+    assert brute_force_errors(screen[::-1], depth[::-1], free)[0] > 100
