@@ -88,11 +88,13 @@ def test_other_shapes_perspective_and_painter_use_their_own_orders():
 # The order, against brute force
 
 
-def drawn_in_order(scene):
+def drawn_in_order(scene, side=None):
     """The batch's polygons as drawn (free ones first, then the ordered ones), their screen
-    corners and depths, and which were free."""
+    corners and depths, and which were free (``side``: which batch, when the ground splits them)."""
     frame = prepare(scene)
-    (batch,) = arrange(frame).batches
+    batches = arrange(frame).batches
+    assert len(batches) == 1 or side is not None
+    batch = batches[side or 0]
     assert batch.method.startswith("height field")
     corners = np.concatenate([batch.facets.corners[batch.free], batch.polygons])
     free = np.zeros(len(corners), bool)
@@ -103,7 +105,7 @@ def drawn_in_order(scene):
 def brute_force_errors(screen, depth, free, samples=100):
     """Sample points where the nearest covering polygon is not the last drawn, or a free one is not alone.
 
-    Triangles (0, 1, 2) and (0, 2, 3) of each polygon cover a point by its
+    The triangles (0, t, t + 1) of each polygon (convex) cover a point by its
     barycentric coordinates (> 1e-6 from every edge); its depth there is
     the corners' depths interpolated by them. Points where two depths are
     within 1e-9 are left out (touching facets).
@@ -119,7 +121,7 @@ def brute_force_errors(screen, depth, free, samples=100):
     for polygon in range(len(screen)):
         covered = np.zeros(len(points), bool)
         at = np.full(len(points), np.nan)
-        for a, b, c in ((0, 1, 2), (0, 2, 3)):
+        for a, b, c in ((0, t, t + 1) for t in range(1, screen.shape[1] - 1)):
             p, q, r = screen[polygon, [a, b, c]]
             area = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
             if abs(area) < 1e-12:
@@ -159,6 +161,19 @@ def test_the_nearest_facet_is_drawn_last_at_every_sample(params):
         assert (wrong, lonely) == (0, 0), (alpha, azimuth)
         overlapping += overlaps
     assert overlapping > 10_000     # the views do fold the noisy grid over itself
+
+
+def test_pieces_cut_at_the_ground_keep_their_facets_places():
+    shape = noisy()
+    ground = sf.Ground(z=0.1, corners=((-4, -4), (4, -4), (4, 4), (-4, 4)))
+    overlapping = 0
+    for alpha, azimuth in VIEWS[::2]:
+        scene = sf.Scene([shape], ground=ground, camera=sf.Camera(alpha=alpha, azimuth=azimuth))
+        for side in range(len(arrange(prepare(scene)).batches)):
+            wrong, lonely, overlaps = brute_force_errors(*drawn_in_order(scene, side))
+            assert (wrong, lonely) == (0, 0), (alpha, azimuth, side)
+            overlapping += overlaps
+    assert overlapping > 5_000
 
 
 def test_a_reversed_order_is_caught_by_the_brute_force():
