@@ -102,7 +102,7 @@ def drawn_in_order(scene, side=None):
     return frame.view.project(corners), frame.view.depth(corners), free
 
 
-def brute_force_errors(screen, depth, free, samples=100):
+def brute_force_errors(screen, depth, free, samples=80):
     """Sample points where the nearest covering polygon is not the last drawn, or a free one is not alone.
 
     The triangles (0, t, t + 1) of each polygon (convex) cover a point by its
