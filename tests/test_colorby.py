@@ -278,3 +278,12 @@ def test_grid_values_per_vertex_and_per_cell_in_the_layout_of_z():
         sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=bad)])
     with pytest.raises(SceneError, match=r"values: must be rows of shape \(5, 7\) \(one per vertex\) or \(4, 6\)"):
         sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=np.ones((7, 5)))])
+
+
+def test_the_zbuffer_oracle_checks_a_figure_with_a_colour_bar():
+    """The bar widens the SVG beside the canvas; the oracle checks the figure, which keeps its place."""
+    from svgfacets.measure.oracle import wrong_pixels_against_zbuffer
+    scene = sf.Scene([sf.surface(color_by="z", resolution=(6, 6))],
+                     canvas=sf.Canvas(width=140, height=110), colorbar=sf.Colorbar())
+    wrong, checked = wrong_pixels_against_zbuffer(scene)
+    assert wrong == 0 and checked > 600

@@ -213,8 +213,12 @@ def wrong_pixels_against_zbuffer(scene, scale=1, factor=4):
     A pixel counts when all its ``factor**2`` samples see the same facet and
     its 8 neighbours do too (the 1 px band around edges is left out); it is
     wrong when its cairosvg colour differs from that facet's colour by more
-    than 2 levels in some channel. Returns ``(wrong, checked)``.
+    than 2 levels in some channel. Returns ``(wrong, checked)``. A colour
+    bar is left out of the render checked: it lies beside the canvas, and
+    the figure keeps its place without it (``tests/test_colorbar.py``).
     """
+    if scene.colorbar is not None:
+        scene = scene.replace(colorbar=None)
     width, height = scene.canvas.width * scale, scene.canvas.height * scale
     ground = -1
     if scene.camera.projection == "perspective":
