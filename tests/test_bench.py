@@ -18,8 +18,12 @@ from svgfacets import cli
 from svgfacets.measure import bench
 from svgfacets.scene import gallery_scenes
 
+#: The seed's figures and one of each later kind (lines, a parametric surface, perspective):
+#: the whole gallery would take most of the file's time (its scenes are rendered by test_gallery).
+GALLERY = tuple(p.stem for p in gallery_scenes() if p.stem < "23") + ("26-hidden-line", "31-moebius",
+                                                                        "50-tori-chain-perspective")
 TINY = bench.Config(levels=(8, 16), runs=1, size=120, shrink=0.25, fine=4, big_tori=False,
-                    seed_steps=40, dot_step=0.03, tolerances=(2.0, 0.5))
+                    seed_steps=40, dot_step=0.03, tolerances=(2.0, 0.5), gallery=GALLERY)
 
 TITLES = ("1a. Sphere figure", "1b. Torus", "2. Gallery scenes", "3. The seed's dot-grid shadow",
           "4. Painter against exact order", "5. Coordinate precision", "6. Tolerance mode")
@@ -106,7 +110,9 @@ def test_every_table_is_there_and_every_number_parses(report):
 
 def test_the_gallery_table_has_every_scene_and_errors_where_a_reference_exists(report):
     table = {row["scene"].split(" ")[0]: row for row in rows(section(report, "2. Gallery scenes"))}
-    assert sorted(table) == [p.stem for p in gallery_scenes()]
+    assert sorted(table) == sorted(GALLERY) and len(GALLERY) == 25
+    # A full run measures every gallery scene.
+    assert [p.stem for p in bench.gallery_paths(bench.BASE)] == [p.stem for p in gallery_scenes()]
     for name, row in table.items():
         assert number(row["median ms"]) > 0 and number(row["bytes"]) > 500
         assert number(row["facets in"]) > 0 and number(row["polygons drawn"]) > 0

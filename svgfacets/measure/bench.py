@@ -72,7 +72,8 @@ class Config:
     time two 96 x 48 tori at 800 x 800 (their z-buffer check is at 2 samples
     per pixel and axis, the others at 4); ``seed_steps``: the sphere of the
     shadow and precision sections (the seed's 150 x 150); ``dot_step``: the
-    dot grid's spacing (the seed's 0.01). The tests run a tiny one.
+    dot grid's spacing (the seed's 0.01); ``gallery``: the names of the
+    gallery scenes measured (``None``: all of them). The tests run a tiny one.
     """
 
     levels: tuple = (8, 16, 32, 64, 128, 256, 512)
@@ -85,6 +86,7 @@ class Config:
     dot_step: float = 0.01
     quick: bool = False
     tolerances: tuple = (2.0, 1.0, 0.5, 0.25)
+    gallery: tuple | None = None
 
 
 #: The configuration the command line starts from (tests swap in a tiny one).
@@ -485,10 +487,15 @@ def sweep(name: str, make, cfg: Config, progress):
 
 # --------------------------------------------------------------------------- 2. gallery
 
+def gallery_paths(cfg: Config) -> list:
+    """The gallery scenes a run measures: ``cfg.gallery``'s, or all."""
+    return [p for p in gallery_scenes() if cfg.gallery is None or p.stem in cfg.gallery]
+
+
 def gallery_section(cfg: Config, progress) -> tuple[str, list[dict]]:
     """Every gallery scene (an animation's first frame): time, bytes, facets, and errors
     where :func:`svgfacets.reference.reference` can trace its shapes."""
-    paths = gallery_scenes()
+    paths = gallery_paths(cfg)
     if not paths:
         return "No gallery scenes were found (is the package installed whole?).", []
     sources = {p.stem: load_scene(p) for p in paths}
