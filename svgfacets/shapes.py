@@ -44,6 +44,12 @@ Values = Annotated[tuple[float, ...] | tuple[tuple[float, ...], ...] | str,
                            "or a .npy or .csv file relative to the scene file")] | np.ndarray
 
 
+def _stops(value, key: str, what: str):
+    """A ramp's or colormap's name, or its colour stops as tuples (lists from TOML turned to tuples)."""
+    if not isinstance(value, (str, list, tuple)):
+        raise SceneError(key, f"must be a {what} name or a list of colour stops, got {value!r}")
+    return value if isinstance(value, str) else tuple(tuple(s) if isinstance(s, list) else s for s in value)
+
 @dataclass(frozen=True)
 class Shape:
     """Fields common to every shape: colour ramp, style and rotation, colour by value, opacity.
@@ -102,10 +108,7 @@ class Shape:
         for name in ("tolerance", "shading_tolerance"):
             if getattr(self, name) is not None:
                 self._set(name, checked(self, name))
-        if not isinstance(self.ramp, (str, list, tuple)):
-            raise SceneError("ramp", f"must be a ramp name or a list of colour stops, got {self.ramp!r}")
-        ramp = self.ramp if isinstance(self.ramp, str) else tuple(
-            tuple(s) if isinstance(s, list) else s for s in self.ramp)
+        ramp = _stops(self.ramp, "ramp", "ramp")
         self._set("ramp", ramp)
         colors.ramp(ramp)  # validates
         self._check_coloring()
@@ -115,10 +118,7 @@ class Shape:
         facet and vertex counts by :meth:`check_values`, once the shape's own fields are."""
         self._set("opacity", checked(self, "opacity"))
         boolean(self.lit, "lit")
-        if not isinstance(self.colormap, (str, list, tuple)):
-            raise SceneError("colormap", f"must be a colormap name or a list of colour stops, got {self.colormap!r}")
-        colormap = self.colormap if isinstance(self.colormap, str) else tuple(
-            tuple(s) if isinstance(s, list) else s for s in self.colormap)
+        colormap = _stops(self.colormap, "colormap", "colormap")
         self._set("colormap", colormap)
         colormaps.colormap(colormap)        # validates
         if self.range is not None:

@@ -7,7 +7,6 @@ import re
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 import svgfacets as sf
 from svgfacets.measure.oracle import blended_zbuffer, wrong_pixels_blended
