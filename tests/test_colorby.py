@@ -59,6 +59,23 @@ def test_unlit_probe_pixels_are_the_colormap_colours():
     assert np.array_equal(probes(rgba, x, y, z), colormaps.colormap("viridis")[level].astype(int))
 
 
+def test_a_data_grid_shows_the_colormap_of_its_values_at_probe_points():
+    """Heights and values as arrays (z[i][j] at (x[j], y[i])): the plane z = x / 2 as data, valued
+    v = x + y / 2 at its vertices; each cell shows viridis at the level of its centre's v (the mean
+    of its corners, v being linear) over the values' range [-1.5, 1.5]."""
+    n = 8
+    xs = np.linspace(-1, 1, n + 1)
+    heights = np.tile(0.5 * xs, (n + 1, 1))                    # row i: y = xs[i]; column j: x = xs[j]
+    values = xs[None, :] + 0.5 * xs[:, None]
+    grid = sf.surface(z=heights, x=xs, y=xs, color_by="values", values=values)
+    scene = sf.Scene([grid], canvas=sf.Canvas(width=SIZE, height=SIZE, background="#ffffff"),
+                     camera=sf.Camera(zoom=ZOOM, origin=ORIGIN))
+    rgba = sf.rasterize(sf.render(scene))
+    x, y, z = cell_centres()
+    level = np.floor((x + 0.5 * y + 1.5) / 3 * 255 + 0.5).astype(int)
+    assert np.array_equal(probes(rgba, x, y, z), colormaps.colormap("viridis")[level].astype(int))
+
+
 def test_lit_probe_pixels_follow_the_seed_lighting():
     """Lit, each cell shows its level's colour shaded at its seed index (ambient 25 + diffuse 180
     (N . S), the highlight where R . O > 0.92), as colormaps.lit_rows shades it."""
