@@ -97,10 +97,13 @@ def seams_between(smooth: np.ndarray, sharp: np.ndarray, levels: float = SEAM_LE
 def _rasters(svg_text, scale):
     """The antialiased raster and the crisp raster's 3 x 3 channel-wise min and max."""
     smooth = over_white(svg_text, scale)
+    beyond = _beyond(svg_text, scale, smooth.shape[:2])
+    if beyond is not None:
+        return (smooth, *_crisp_range(*beyond))
     sharp = over_white(crisp(svg_text), scale)
     if sharp.shape != smooth.shape:
         raise ValueError(f"crisp raster is {sharp.shape}, antialiased {smooth.shape}")
-    return (smooth, *_crisp_range(sharp, _beyond(svg_text, scale, sharp)))
+    return (smooth, *_crisp_range(sharp))
 
 
 def _crisp_range(sharp, padded=None):
@@ -113,9 +116,14 @@ def _crisp_range(sharp, padded=None):
     return np.minimum.reduce(windows), np.maximum.reduce(windows)
 
 
-def _beyond(svg_text, scale, sharp):
-    """``(h + 2, w + 2, 3)``: ``sharp`` with the crisp raster's pixels just past the canvas around it
-    (the edge pixel where nothing is drawn there), or ``None`` where the margin cannot be drawn."""
+def _beyond(svg_text, scale, size):
+    """``(sharp (h, w, 3), padded (h + 2, w + 2, 3))``: the crisp raster, from one drawing of
+    the picture grown by a margin, and it with the crisp pixels just past the canvas around it
+    (the edge pixel where nothing is drawn there); ``None`` where the margin cannot be drawn
+    (a size not in px, or a margin that is not a whole number of raster pixels).
+
+    The grown picture is the crisp one moved by whole pixels, so its inside is the
+    crisp raster itself (``tests/test_seams_surfaces.py`` checks that it is)."""
     text = svg_text.decode("utf-8") if isinstance(svg_text, bytes) else svg_text
     margin = 1.0 / scale if scale < 1 else 1.0       # px: at least one raster pixel
     step = margin * scale
@@ -126,20 +134,19 @@ def _beyond(svg_text, scale, sharp):
     if grown is None:
         return None
     rgba = rasterize(grown, scale=scale)
-    h, w = sharp.shape[:2]
+    h, w = size
     if rgba.shape[:2] != (h + 2 * step, w + 2 * step):
         return None
     rgba = rgba.astype(np.float64)
     alpha = rgba[..., 3:4] / 255.0
     full = rgba[..., :3] * alpha + 255.0 * (1.0 - alpha)
-    if not np.array_equal(full[step:step + h, step:step + w], sharp):
-        return None                                 # the grown viewBox moved the picture
+    sharp = full[step:step + h, step:step + w]
     rows = np.r_[step - 1, step:step + h, step + h]
     columns = np.r_[step - 1, step:step + w, step + w]
     ring = full[np.ix_(rows, columns)]
     drawn = rgba[np.ix_(rows, columns)][..., 3] > 0
     edge = np.pad(sharp, ((1, 1), (1, 1), (0, 0)), mode="edge")
-    return np.where(drawn[..., None], ring, edge)
+    return sharp, np.where(drawn[..., None], ring, edge)
 
 
 _LENGTH = r'\s{0}\s*=\s*"\s*([0-9.eE+-]+)\s*(px)?\s*"'
