@@ -71,12 +71,12 @@ def test_perspective_corridor_has_no_seam_pixels_at_2x():
 def test_the_grown_crisp_picture_holds_the_crisp_raster_itself():
     """The rule draws the crisp picture once, grown by a margin, and takes its inside as the crisp
     raster: it must equal the crisp picture drawn alone, pixel for pixel, at 1x and 2x."""
-    from svgfacets.measure.seams import _beyond, crisp, over_white
+    from svgfacets.measure.seams import crisp, crisp_with_border, over_white
     for scene in (svgfacets.Scene([svgfacets.torus(steps=(16, 8))], canvas=svgfacets.Canvas(width=90, height=70)),
                   svgfacets.Scene([svgfacets.sphere(meridians=12, parallels=6)], ground=svgfacets.Ground(),
                                   canvas=svgfacets.Canvas(width=80, height=80))):
         text = svgfacets.render(scene)
         for scale in (1, 2):
             alone = over_white(crisp(text), scale)
-            sharp, padded = _beyond(text, scale, alone.shape[:2])
+            sharp, padded = crisp_with_border(text, scale, alone.shape[:2])
             assert np.array_equal(sharp, alone) and np.array_equal(padded[1:-1, 1:-1], alone)

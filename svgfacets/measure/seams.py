@@ -97,7 +97,7 @@ def seams_between(smooth: np.ndarray, sharp: np.ndarray, levels: float = SEAM_LE
 def _rasters(svg_text, scale):
     """The antialiased raster and the crisp raster's 3 x 3 channel-wise min and max."""
     smooth = over_white(svg_text, scale)
-    beyond = _beyond(svg_text, scale, smooth.shape[:2])
+    beyond = crisp_with_border(svg_text, scale, smooth.shape[:2])
     if beyond is not None:
         return (smooth, *_crisp_range(*beyond))
     sharp = over_white(crisp(svg_text), scale)
@@ -116,7 +116,7 @@ def _crisp_range(sharp, padded=None):
     return np.minimum.reduce(windows), np.maximum.reduce(windows)
 
 
-def _beyond(svg_text, scale, size):
+def crisp_with_border(svg_text, scale, size):
     """``(sharp (h, w, 3), padded (h + 2, w + 2, 3))``: the crisp raster, from one drawing of
     the picture grown by a margin, and it with the crisp pixels just past the canvas around it
     (the edge pixel where nothing is drawn there); ``None`` where the margin cannot be drawn
