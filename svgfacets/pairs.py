@@ -309,6 +309,38 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     return np.concatenate(found_a), np.concatenate(found_b)
 
 
+def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray) -> np.ndarray:
+    """``(n,) bool``: which boxes of the first set meet some box of the second (or
+    lie within one cell of one: the answer may err towards meeting, never away).
+
+    Boxes are ``(n, 2)`` lows and highs. The second set's boxes are counted
+    into a grid of at most 512 x 512 cells (a difference array and two
+    cumulative sums), and each box of the first set reads the cells it spans
+    in one look-up of the grid's summed-area table: no pairs are made.
+    """
+    meets = np.zeros(len(low_a), dtype=bool)
+    if len(low_a) == 0 or len(low_b) == 0:
+        return meets
+    origin = np.minimum(low_a.min(axis=0), low_b.min(axis=0))
+    span = np.maximum(np.maximum(high_a.max(axis=0), high_b.max(axis=0)) - origin, 0.0)
+    extent = high_a - low_a
+    typical = float(np.maximum(extent[:, 0], extent[:, 1]).mean())
+    cell = max(typical / 2.0, float(span.max()) / 511.0, 1e-300)
+    shape = tuple(int(v) for v in np.floor(span / cell)) + np.array([2, 2])
+    first_b, last_b = (np.clip(np.floor((v - origin) / cell).astype(np.int64), 0, shape - 2) for v in (low_b, high_b))
+    count = np.zeros(int(shape[0] * shape[1]), dtype=np.int64)
+    for x, y, weight in ((first_b[:, 0], first_b[:, 1], 1), (last_b[:, 0] + 1, first_b[:, 1], -1),
+                         (first_b[:, 0], last_b[:, 1] + 1, -1), (last_b[:, 0] + 1, last_b[:, 1] + 1, 1)):
+        count += weight * np.bincount(x * shape[1] + y, minlength=len(count))
+    covered = (count.reshape(tuple(shape)).cumsum(axis=0).cumsum(axis=1) > 0).astype(np.int32)
+    table = np.zeros((shape[0] + 1, shape[1] + 1), dtype=np.int32)
+    table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
+    first_a, last_a = (np.clip(np.floor((v - origin) / cell).astype(np.int64), 0, shape - 2) for v in (low_a, high_a))
+    inside = (table[last_a[:, 0] + 1, last_a[:, 1] + 1] - table[first_a[:, 0], last_a[:, 1] + 1]
+              - table[last_a[:, 0] + 1, first_a[:, 1]] + table[first_a[:, 0], first_a[:, 1]])
+    return inside > 0
+
+
 def _corner(cx, cy, first) -> np.ndarray:
     """``(n,) int8``: 1 where cell ``cx`` is the box's first in x, plus 2 where ``cy`` is its first in y."""
     return ((cx == first[:, 0]).astype(np.int8) + 2 * (cy == first[:, 1]).astype(np.int8)).astype(np.int8)

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .pairs import box_pairs
+from .pairs import box_pairs, meets_any
 
 #: Pairs processed at a time (about 2 kB of work arrays each).
 CHUNK = 100_000
@@ -105,9 +105,13 @@ class Occluders:
 CREASE = 30.0
 
 
-def occluders(frame) -> Occluders:
+def occluders(frame, margin: float | None = None) -> Occluders:
     """The frame's facets as triangles: front-facing (two-sided ones always) and the
     back faces of closed shapes; degenerate triangles left out.
+
+    ``margin``: the largest ``snap`` (px) of the segments to be cut. Given,
+    the back faces that can change nothing for such segments are left out
+    too (:func:`_deep_back`): on a sphere, all but a ring at the outline.
 
     Worked in rows (``(3, T)`` arrays, one contiguous row per coordinate):
     every step is a few whole-row operations.
@@ -125,6 +129,9 @@ def occluders(frame) -> Occluders:
     cross = _cross(tri[1] - tri[0], tri[2] - tri[0])
     length = np.sqrt(_dot(cross, cross))
     keep = length > (frame.tolerance ** 2)
+    # (every triangle but those that repeat a point: a facet's repeated corner, no edge at all)
+    real = (vertex[0] != vertex[1]) & (vertex[1] != vertex[2]) & (vertex[2] != vertex[0])
+    every_vertex, every_closed = [v[real] for v in vertex], ~facets.two_sided[owner[real]]
     tri, vertex = [c[:, keep] for c in tri], [v[keep] for v in vertex]
     owner, cross, length = owner[keep], cross[:, keep], length[keep]
     facet_normal = facets.normal[owner].T
@@ -147,32 +154,6 @@ def occluders(frame) -> Occluders:
         facing.append(_dot(np.where(shallow, smooth, normal), eye))
     side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]               # edge k: corner k to k + 1
     lengths = [np.sqrt(_dot(e, e)) for e in side]
-    reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
-    inward = []
-    for e in side:
-        v = _cross(normal, e)
-        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
-    inward_offset = [_dot(inward[j], tri[j]) for j in range(3)]
-    forms = np.empty((5, 4, len(length)))
-    forms[0, :3], forms[0, 3] = normal, _dot(normal, tri[0])
-    forms[4] = 0.0
-    for j in range(3):
-        height = _dot(inward[j], tri[(j + 2) % 3] - tri[j])
-        weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
-        forms[1 + j, :3], forms[1 + j, 3] = inward[j], inward_offset[j]
-        forms[4, :3] += weight * inward[j]
-        forms[4, 3] += weight * inward_offset[j]
-    # Screen corners (by view.project, as the segments are), edges, boxes.
-    screen = [view.project(c.T).T for c in tri]
-    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
-    area = sedge[0][0] * (screen[2][1] - screen[0][1]) - sedge[0][1] * (screen[2][0] - screen[0][0])
-    sign = np.sign(area)
-    edges = np.empty((3, 3, len(length)))
-    for j in range(3):
-        edges[j, 0], edges[j, 1] = -sign * sedge[j][1], sign * sedge[j][0]
-        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
-    ahead = _dot(normal, eye)
-    depth = [view.depth(c.T) for c in tri]
     # A point within d of the plane and inside every edge pushed out by d lies
     # in the triangle grown about its incentre, whose corners move out by
     # d / sin(half the corner's angle), and off the plane by d at most.
@@ -181,18 +162,126 @@ def occluders(frame) -> Occluders:
         cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
         sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
         half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    spread = 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
+    # Screen corners (by view.project, as the segments are).
+    screen = [view.project(c.T).T for c in tri]
+    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
+    area = sedge[0][0] * (screen[2][1] - screen[0][1]) - sedge[0][1] * (screen[2][0] - screen[0][0])
+    ahead = _dot(normal, eye)
+    covers = front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
+    if margin is not None:
+        kept = ~_deep_back(vertex, screen, facing, front, closed, covers, spread * margin, every_vertex, every_closed)
+        tri, owner, normal, front, closed, covers, ahead, area, spread = (
+            [c[:, kept] for c in tri], owner[kept], normal[:, kept], front[kept], closed[kept], covers[kept],
+            ahead[kept], area[kept], spread[kept])
+        facing, side, lengths = [f[kept] for f in facing], [e[:, kept] for e in side], [v[kept] for v in lengths]
+        screen, sedge = [c[:, kept] for c in screen], [e[:, kept] for e in sedge]
+    reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
+    inward = []
+    for e in side:
+        v = _cross(normal, e)
+        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
+    inward_offset = [_dot(inward[j], tri[j]) for j in range(3)]
+    forms = np.empty((5, 4, len(ahead)))
+    forms[0, :3], forms[0, 3] = normal, _dot(normal, tri[0])
+    forms[4] = 0.0
+    for j in range(3):
+        height = _dot(inward[j], tri[(j + 2) % 3] - tri[j])
+        weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
+        forms[1 + j, :3], forms[1 + j, 3] = inward[j], inward_offset[j]
+        forms[4, :3] += weight * inward[j]
+        forms[4, 3] += weight * inward_offset[j]
+    # Screen edges and boxes.
+    sign = np.sign(area)
+    edges = np.empty((3, 3, len(ahead)))
+    for j in range(3):
+        edges[j, 0], edges[j, 1] = -sign * sedge[j][1], sign * sedge[j][0]
+        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
+    depth = [view.depth(c.T) for c in tri]
     box = np.stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis])
                     for pick in (np.minimum, np.maximum) for axis in range(2)])
     first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
     return Occluders(
-        forms=forms, edges=edges, ahead=ahead, front=front, closed=closed,
-        covers=front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12), reach=reach,
+        forms=forms, edges=edges, ahead=ahead, front=front, closed=closed, covers=covers, reach=reach,
         depth=np.stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
         box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
         cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
         if len(first) else (box[:2].T, box[2:].T),
-        spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6,
+        spread=spread,
         ground=getattr(frame, "ground", None))           # in view space, like the facets
+
+
+def _deep_back(vertex, screen, facing, front, closed, covers, grow, every_vertex, every_closed) -> np.ndarray:
+    """``(T,) bool``: the back faces of closed shapes that can change nothing, for
+    segments judged within ``grow / spread`` px of a triangle (their ``snap``).
+
+    A back face adds only *on* runs: on its back side (hidden), or on its
+    front side where its smoothed normal turns to the eye. The second needs a
+    corner facing the eye: such faces are kept. The first changes a point
+    only where no triangle that can hide anything covers it or has it on its
+    front. Along every ray through a closed, consistently wound surface the
+    first face met faces the eye, so the images of the triangles that hide
+    fill the surface's outline, and their union ends only at their edges
+    whose other side is a triangle that does not hide: both ends of such an
+    edge are *mixed* points (met by triangles that hide and ones that do
+    not). A back face whose image, grown by ``grow`` px (where the points
+    within ``snap`` of it project), meets no edge of a hiding triangle with
+    a mixed end lies inside, and is left out.
+
+    ``every_vertex``: the point labels of every triangle of three points,
+    degenerate ones included (counted as not hiding), and ``every_closed``
+    which are of closed shapes: unless every directed edge of those has its
+    reverse (the surfaces are closed and consistently wound; checked by a
+    hash sum), nothing is left out.
+    """
+    count = len(front)
+    candidate = ~front & closed
+    for f in facing:
+        candidate &= f < 0
+    if not candidate.any() or not _closed_surfaces([v[every_closed] for v in every_vertex]):
+        return np.zeros(count, dtype=bool)
+    points = int(max(v.max() for v in every_vertex)) + 1
+    met = np.bincount(np.concatenate(every_vertex), minlength=points)
+    hiding = np.bincount(np.concatenate([v[covers] for v in vertex]), minlength=points)
+    mixed = (hiding > 0) & (hiding < met)
+    ends, other = [], []
+    for j in range(3):
+        k = (j + 1) % 3
+        pick = covers & (mixed[vertex[j]] | mixed[vertex[k]])
+        ends.append(np.stack([screen[j][0][pick], screen[j][1][pick]], axis=1))
+        other.append(np.stack([screen[k][0][pick], screen[k][1][pick]], axis=1))
+    p, q = np.concatenate(ends), np.concatenate(other)
+    which = np.flatnonzero(candidate)
+    low = np.stack([np.minimum(np.minimum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
+                    for axis in range(2)], axis=1) - grow[which, None]
+    high = np.stack([np.maximum(np.maximum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
+                     for axis in range(2)], axis=1) + grow[which, None]
+    candidate[which[meets_any(low, high, np.minimum(p, q), np.maximum(p, q))]] = False
+    return candidate
+
+
+def _closed_surfaces(vertex) -> bool:
+    """Whether every directed edge of the triangles ``vertex`` (three label arrays)
+    has its reverse among them: the sum over edges ``a -> b`` of
+    ``h(a) g(b) - h(b) g(a)`` (wrapping 64-bit, ``h`` and ``g`` fixed hashes of
+    the labels) is zero when it does, and not zero otherwise but with a
+    chance of 2 ** -64. Triangles that repeat a corner add nothing."""
+    if len(vertex[0]) == 0:
+        return True
+    labels = np.arange(int(max(v.max() for v in vertex)) + 1, dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        hashes = []
+        for salt in (1, 2):
+            x = (labels + np.uint64(salt)) * np.uint64(0x9E3779B97F4A7C15)
+            x ^= x >> np.uint64(31)
+            x *= np.uint64(0xBF58476D1CE4E5B9)
+            hashes.append(x ^ (x >> np.uint64(29)))
+        h, g = hashes
+        total = np.uint64(0)
+        for j in range(3):
+            a, b = vertex[j], vertex[(j + 1) % 3]
+            total += (h[a] * g[b]).sum(dtype=np.uint64) - (h[b] * g[a]).sum(dtype=np.uint64)
+    return bool(total == 0)
 
 
 def _dot(a, b):
@@ -256,7 +345,8 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     does nothing.
     """
     view, tolerance = frame.view, frame.tolerance
-    found = occluders(frame) if found is None else found
+    snap_max = float(np.max(snap)) if np.size(snap) else 0.0
+    found = occluders(frame, snap_max) if found is None else found
     count = len(segments)
     if count == 0:
         return Pieces(np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, bool))
@@ -479,16 +569,9 @@ def _sweep(events) -> Pieces:
     seg = np.concatenate([e[0] for e in events])
     t = np.clip(np.concatenate([e[1] for e in events]), 0.0, 1.0)
     code = np.concatenate([e[2] for e in events])
-    # One float key sorts by segment, then t (rounding keeps its order, and
-    # equal keys of unequal t are caught: then the two-key sort).
-    order = np.argsort(seg + 0.5 * t)
-    sorted_seg, sorted_t = seg[order], t[order]
-    if not np.all((sorted_seg[1:] != sorted_seg[:-1]) | (sorted_t[1:] >= sorted_t[:-1])):
-        order = np.lexsort((t, seg))
-        sorted_seg, sorted_t = seg[order], t[order]
-    seg, t, code = sorted_seg, sorted_t, code[order]
-    # Every segment's weights sum to zero: one running sum per channel.
-    far, nearby, on_front, on_back, ground = (np.cumsum(column[code]) for column in _TABLE.T)
+    order = _event_order(seg, t)
+    seg, t, code = seg[order], t[order], code[order]
+    far, nearby, on_front, on_back, ground = _running_sums(seg, code)
     hidden = (far > 0) | (((nearby > 0) | (on_back > 0)) & (on_front == 0)) | (ground != 0)
     # Run i goes from event i to event i + 1 of the same segment, in the state after event i.
     keep = (seg[:-1] == seg[1:]) & (t[1:] > t[:-1])
@@ -500,6 +583,46 @@ def _sweep(events) -> Pieces:
     starts = np.flatnonzero(new)
     ends = np.r_[starts[1:], len(run_seg)] - 1
     return Pieces(run_seg[starts], t0[starts], t1[ends], seen[starts])
+
+
+def _event_order(seg, t) -> np.ndarray:
+    """The order of events by segment, then ``t``: one sort of the float key
+    ``seg + t / 2``, then, where rounding made the keys of unequal ``t`` equal
+    (ends a few ulps apart, where facets share an edge), those runs of equal
+    keys sorted again by ``t``: the order of the two-key sort, at the price
+    of one."""
+    key = seg + 0.5 * t
+    order = np.argsort(key)
+    sorted_key, sorted_t = key[order], t[order]
+    wrong = np.flatnonzero(sorted_t[1:] < sorted_t[:-1])
+    wrong = wrong[seg[order[wrong]] == seg[order[wrong + 1]]]     # (within a segment: equal keys)
+    if len(wrong):
+        run = np.cumsum(np.r_[False, sorted_key[1:] != sorted_key[:-1]])
+        fix = np.flatnonzero(np.isin(run, run[wrong]))
+        picked = order[fix]
+        order[fix] = picked[np.lexsort((t[picked], run[fix]))]
+    return order
+
+
+#: Bits of each channel's count in one packed running sum (signed, so
+#: counts from -2048 to 2047).
+_BITS = 12
+_PACKED = (_TABLE.astype(np.int64) << (_BITS * np.arange(CHANNELS, dtype=np.int64))).sum(axis=1)
+
+
+def _running_sums(seg, code) -> list:
+    """Each channel's running sum over events sorted by segment: one cumulative
+    sum of the channels packed in an int64 (each field signed), unpacked;
+    five sums where a segment has so many events that a field could overflow."""
+    if len(seg) == 0 or np.bincount(seg).max() >= 2 ** (_BITS - 1):
+        return [np.cumsum(column[code]) for column in _TABLE.T]
+    packed = np.cumsum(_PACKED[code])
+    sums, half, mask = [], 1 << (_BITS - 1), (1 << _BITS) - 1
+    for _ in range(CHANNELS):
+        field = ((packed + half) & mask) - half
+        sums.append(field)
+        packed = (packed - field) >> _BITS
+    return sums
 
 
 #: Runs shorter than this (a fraction of their segment) are rounding, not

@@ -94,7 +94,6 @@ def overlay(frame) -> Overlay:
     for index in shapes_edges:
         strokes.append(edge_strokes(frame, index, ink))
     strokes = [s for s in strokes if len(s.points)]
-    found = occluders(frame)
     # One segment array for everything: the polylines' segments, then a
     # point-like segment per marker and label.
     segments, owner, snaps, smooth, links = [], [], [], [], []
@@ -125,7 +124,9 @@ def overlay(frame) -> Overlay:
     link = np.concatenate(links)
     segments = np.concatenate(segments)
     owner = np.concatenate(owner)
-    pieces = cut(segments, np.concatenate(snaps), frame, found, smooth=np.concatenate(smooth))
+    snaps = np.concatenate(snaps)
+    found = occluders(frame, float(snaps.max()) if len(snaps) else None)
+    pieces = cut(segments, snaps, frame, found, smooth=np.concatenate(smooth))
     result = Overlay()
     screen = frame.view.project(segments)
     units = frame.units
