@@ -90,6 +90,7 @@ class Occluders:
     front: np.ndarray        # (T,) bool: facing the eye (or two-sided)
     closed: np.ndarray       # (T,) bool: of a closed shape
     covers: np.ndarray       # (T,) bool: can hide what lies behind (front, not edge-on)
+    turns: np.ndarray        # (T,) bool: a corner's smoothed normal not towards the eye
     reach: np.ndarray        # (T,) longest edge
     depth: np.ndarray        # (2, T) nearest and farthest corner depth
     box: np.ndarray          # (4, T) least x and y of the screen corners, then greatest
@@ -132,11 +133,12 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     # (every triangle but those that repeat a point: a facet's repeated corner, no edge at all)
     real = (vertex[0] != vertex[1]) & (vertex[1] != vertex[2]) & (vertex[2] != vertex[0])
     every_vertex, every_closed = [v[real] for v in vertex], ~facets.two_sided[owner[real]]
-    tri, vertex = [c[:, keep] for c in tri], [v[keep] for v in vertex]
-    owner, cross, length = owner[keep], cross[:, keep], length[keep]
+    # Everything below is worked on every triangle, the degenerate ones with
+    # no normal (nothing facing, hiding nothing), and the triangles kept are
+    # taken out once, at the end.
     facet_normal = facets.normal[owner].T
-    cross *= np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0)
-    normal = cross / length
+    cross *= np.where(keep, np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0), 0.0)
+    normal = cross / np.where(keep, length, 1.0)
     towards = facets.normal @ view.eye > 1e-12
     front = (facets.two_sided | towards)[owner]
     closed = ~facets.two_sided[owner]
@@ -165,17 +167,20 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     spread = 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
     # Screen corners (by view.project, as the segments are).
     screen = [view.project(c.T).T for c in tri]
-    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
-    area = sedge[0][0] * (screen[2][1] - screen[0][1]) - sedge[0][1] * (screen[2][0] - screen[0][0])
+    area = ((screen[1][0] - screen[0][0]) * (screen[2][1] - screen[0][1])
+            - (screen[1][1] - screen[0][1]) * (screen[2][0] - screen[0][0]))
     ahead = _dot(normal, eye)
     covers = front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
     if margin is not None:
-        kept = ~_deep_back(vertex, screen, facing, front, closed, covers, spread * margin, every_vertex, every_closed)
+        keep &= ~_deep_back(vertex, screen, facing, front, closed, covers, spread * margin, every_vertex, every_closed)
+    if not keep.all():
         tri, owner, normal, front, closed, covers, ahead, area, spread = (
-            [c[:, kept] for c in tri], owner[kept], normal[:, kept], front[kept], closed[kept], covers[kept],
-            ahead[kept], area[kept], spread[kept])
-        facing, side, lengths = [f[kept] for f in facing], [e[:, kept] for e in side], [v[kept] for v in lengths]
-        screen, sedge = [c[:, kept] for c in screen], [e[:, kept] for e in sedge]
+            [c[:, keep] for c in tri], owner[keep], normal[:, keep], front[keep], closed[keep], covers[keep],
+            ahead[keep], area[keep], spread[keep])
+        facing, screen = [f[keep] for f in facing], [c[:, keep] for c in screen]
+        side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]
+        lengths = [np.sqrt(_dot(e, e)) for e in side]
+    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
     reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
     inward = []
     for e in side:
@@ -203,6 +208,7 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
     return Occluders(
         forms=forms, edges=edges, ahead=ahead, front=front, closed=closed, covers=covers, reach=reach,
+        turns=np.minimum(np.minimum(facing[0], facing[1]), facing[2]) <= 0,
         depth=np.stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
         box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
         cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
@@ -374,17 +380,83 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
                            screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
     seg, tri, close, nearby, covers = _settle(segments, near, smooth, found, seg, tri, view)
-    events = [_bounds(count)]
     hides = found.covers[tri]
-    for parts, pick in (((True, True, True), close & hides), ((False, False, True), close & ~hides),
-                        ((True, True, False), nearby), ((True, False, False), covers)):
-        s_all, t_all = seg[pick], tri[pick]
-        for start in range(0, len(s_all), CHUNK):
-            s, t = s_all[start:start + CHUNK], t_all[start:start + CHUNK]
-            events.append(_pair_events(np.take(rows, s, axis=1), near[s], smooth[s], s, found, t, tolerance, *parts))
+    # Covered only: the far covers, first. A segment they cover from end to
+    # end is hidden whatever else is found: its other pairs are dropped.
+    far = _chunked(rows, near, smooth, seg[covers], tri[covers], found, tolerance, (True, False, False))
+    full = _covered_whole(count, far)
+    far = _keep_events(far, ~full[far[0]])
+    open_ = ~full[seg]
+    close, nearby, hides = close & open_, nearby & open_, hides & open_
+    # A pair that hides nothing where the segment is not on its triangle: the
+    # cover first, on every pair that can have one (cheap: screen edges and
+    # the plane); the rest only where it is not empty.
+    ask = (close & hides) | nearby
+    covered = np.zeros(len(seg), dtype=bool)
+    covered[ask] = _covered(rows, seg[ask], tri[ask], found, tolerance)
+    every_part = close & hides & covered
+    nearby = nearby & covered
+    # On only: a back face (or one hiding nothing), or a front one whose cover
+    # is empty. Runs on a front side matter only to a segment that something
+    # hides nearby or lies on a back side: such pairs are made only for those.
+    on_only = close & ~hides
+    turned = on_only | every_part | nearby | (close & hides & ~covered & found.turns[tri] & found.closed[tri] & smooth[seg])
+    needs = np.zeros(count, dtype=bool)
+    needs[seg[turned]] = True
+    on_only |= close & hides & ~covered & needs[seg]
+    events = [far]
+    for pick, parts in ((every_part, (True, True, True)), (on_only, (False, False, True)), (nearby, (True, True, False))):
+        events.append(_chunked(rows, near, smooth, seg[pick], tri[pick], found, tolerance, parts))
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
-    return _sweep(events)
+    # Only segments with events are swept; the others are one run each:
+    # hidden if covered from end to end, else seen.
+    events = _join(events)
+    busy = np.zeros(count, dtype=bool)
+    busy[events[0]] = True
+    return _with_single_runs(_sweep([_bounds(np.flatnonzero(busy)), events]), busy, ~full)
+
+
+def _chunked(rows, near, smooth, seg, tri, found, tolerance, parts):
+    """:func:`_pair_events` of pairs ``seg, tri`` with ``parts``, :data:`CHUNK` pairs at a time."""
+    found_events = [_pair_events(np.take(rows, seg[i:i + CHUNK], axis=1), near[seg[i:i + CHUNK]],
+                                 smooth[seg[i:i + CHUNK]], seg[i:i + CHUNK], found, tri[i:i + CHUNK], tolerance, *parts)
+                    for i in range(0, len(seg), CHUNK)]
+    return _join(found_events)
+
+
+def _join(events):
+    """One ``(segment, t, code)`` triple of event lists."""
+    events = [e for e in events if e is not None]
+    if not events:
+        return np.zeros(0, np.int64), np.zeros(0), np.zeros(0, np.int8)
+    return tuple(np.concatenate([e[k] for e in events]) for k in range(3))
+
+
+def _keep_events(events, mask):
+    return tuple(e[mask] for e in events)
+
+
+def _covered_whole(count, events) -> np.ndarray:
+    """``(count,) bool``: the segments the cover intervals ``events`` (starts, then
+    ends, as :func:`_events` gives them) cover from 0 to 1: sorted by segment
+    and start, no start beyond the ends before it (a running maximum, offset
+    by twice the segment number, so that it runs per segment)."""
+    seg, t = events[0], events[1]
+    half = len(seg) // 2
+    seg, lo, hi = seg[:half], t[:half], t[half:]
+    full = np.zeros(count, dtype=bool)
+    if half == 0:
+        return full
+    order = np.lexsort((lo, seg))
+    seg, lo, hi = seg[order], lo[order], hi[order]
+    reach = np.maximum.accumulate(hi + 2.0 * seg) - 2.0 * seg
+    first = np.r_[True, seg[1:] != seg[:-1]]
+    gap = np.where(first, lo > 0.0, lo > np.r_[0.0, reach[:-1]])
+    last = np.r_[seg[1:] != seg[:-1], True]
+    full[seg[last]] = reach[last] >= 1.0
+    full[seg[gap]] = False
+    return full
 
 
 def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
@@ -465,13 +537,7 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
     smooth = found.closed[tri] & curved
     parts = []
     if covered:
-        # Covers: inside in screen, and the plane nearer along the view ray.
-        edges = np.take(found.edges, tri, axis=2)
-        ahead = found.ahead[tri]
-        way = np.where(ahead < 0, -1.0, 1.0)
-        cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
-                               [*_values(edges, step, offsets=False), -way * plane_u]))
-        cover[2] &= found.covers[tri]
+        cover = _cover(start, step, plane_a, plane_u, found, tri, tolerance)
         parts.append((cover, (1, 0, 0, 0, 0)))          # far: covered by a front triangle ...
     edge_a, edge_u = value_a[1:4], value_u[1:4]
     if covered and nearby:
@@ -497,6 +563,30 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
             (_only(lying, ~smooth & ~front), (0, 0, 0, 1, 0)),
         ]
     return _events(seg, parts)
+
+
+def _cover(start, step, plane_a, plane_u, found: Occluders, tri, tolerance):
+    """Where the triangle covers the segment: inside it on screen, and its plane
+    nearer along the view ray by more than ``tolerance`` (an interval array)."""
+    edges = np.take(found.edges, tri, axis=2)
+    ahead = found.ahead[tri]
+    way = np.where(ahead < 0, -1.0, 1.0)
+    cover = list(_interval([*_values(edges, start), -way * plane_a - tolerance * np.abs(ahead)],
+                           [*_values(edges, step, offsets=False), -way * plane_u]))
+    cover[2] &= found.covers[tri]
+    return cover
+
+
+def _covered(rows, seg, tri, found: Occluders, tolerance) -> np.ndarray:
+    """``(m,) bool``: whether triangle ``tri[i]`` covers any of segment ``seg[i]``."""
+    result = []
+    for i in range(0, len(seg), CHUNK):
+        s, t = seg[i:i + CHUNK], tri[i:i + CHUNK]
+        ends = np.take(rows, s, axis=1)
+        plane = np.take(found.forms[0], t, axis=1)
+        plane_a, plane_u = _values([plane], ends[0:3])[0], _values([plane], ends[3:6], offsets=False)[0]
+        result.append(_cover(ends[6:8], ends[8:10], plane_a, plane_u, found, t, tolerance)[2])
+    return np.concatenate(result) if result else np.zeros(0, dtype=bool)
 
 
 def _only(interval, mask):
@@ -557,10 +647,27 @@ def _events(seg, parts):
     return np.concatenate(segs), np.concatenate(ts), np.concatenate(codes)
 
 
-def _bounds(count: int):
-    """Each segment's ends, as events of no weight."""
-    seg = np.repeat(np.arange(count), 2)
-    return seg, np.tile([0.0, 1.0], count), np.zeros(2 * count, np.int8)
+def _bounds(segments: np.ndarray):
+    """Each of ``segments``' ends, as events of no weight."""
+    return np.repeat(segments, 2), np.tile([0.0, 1.0], len(segments)), np.zeros(2 * len(segments), np.int8)
+
+
+def _with_single_runs(pieces: Pieces, swept: np.ndarray, seen: np.ndarray) -> Pieces:
+    """``pieces`` of the segments ``swept`` (a mask), with one run from 0 to 1 for each
+    other segment, seen where ``seen`` says; segment by segment, in order."""
+    single = np.flatnonzero(~swept)
+    if len(single) == 0:
+        return pieces
+    runs = np.bincount(pieces.segment, minlength=len(swept))
+    before = np.cumsum(runs) - runs                              # a segment's first run in `pieces`
+    runs[single] = 1
+    offset = np.cumsum(runs) - runs                              # ... and in the result
+    where = offset[pieces.segment] + np.arange(len(pieces.segment)) - before[pieces.segment]
+    total = int(runs.sum())
+    segment, t0, t1, shown = np.empty(total, np.int64), np.zeros(total), np.ones(total), np.empty(total, bool)
+    segment[where], t0[where], t1[where], shown[where] = pieces.segment, pieces.t0, pieces.t1, pieces.seen
+    segment[offset[single]], shown[offset[single]] = single, seen[single]
+    return Pieces(segment, t0, t1, shown)
 
 
 def _sweep(events) -> Pieces:
@@ -569,6 +676,8 @@ def _sweep(events) -> Pieces:
     seg = np.concatenate([e[0] for e in events])
     t = np.clip(np.concatenate([e[1] for e in events]), 0.0, 1.0)
     code = np.concatenate([e[2] for e in events])
+    if len(seg) == 0:
+        return Pieces(np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, bool))
     order = _event_order(seg, t)
     seg, t, code = seg[order], t[order], code[order]
     far, nearby, on_front, on_back, ground = _running_sums(seg, code)
