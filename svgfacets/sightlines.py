@@ -174,47 +174,126 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     if margin is not None:
         keep &= ~_deep_back(vertex, screen, facing, front, closed, covers, spread * margin, every_vertex, every_closed)
     if not keep.all():
-        tri, owner, normal, front, closed, covers, ahead, area, spread = (
-            [c[:, keep] for c in tri], owner[keep], normal[:, keep], front[keep], closed[keep], covers[keep],
-            ahead[keep], area[keep], spread[keep])
+        tri, owner, normal, front, closed, covers, ahead = (
+            [c[:, keep] for c in tri], owner[keep], normal[:, keep], front[keep], closed[keep], covers[keep], ahead[keep])
         facing, screen = [f[keep] for f in facing], [c[:, keep] for c in screen]
-        side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]
-        lengths = [np.sqrt(_dot(e, e)) for e in side]
-    sedge = [screen[1] - screen[0], screen[2] - screen[1], screen[0] - screen[2]]
-    reach = np.maximum(np.maximum(lengths[0], lengths[1]), lengths[2])
-    inward = []
-    for e in side:
-        v = _cross(normal, e)
-        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
-    inward_offset = [_dot(inward[j], tri[j]) for j in range(3)]
-    forms = np.empty((5, 4, len(ahead)))
-    forms[0, :3], forms[0, 3] = normal, _dot(normal, tri[0])
-    forms[4] = 0.0
-    for j in range(3):
-        height = _dot(inward[j], tri[(j + 2) % 3] - tri[j])
-        weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
-        forms[1 + j, :3], forms[1 + j, 3] = inward[j], inward_offset[j]
-        forms[4, :3] += weight * inward[j]
-        forms[4, 3] += weight * inward_offset[j]
-    # Screen edges and boxes.
-    sign = np.sign(area)
-    edges = np.empty((3, 3, len(ahead)))
-    for j in range(3):
-        edges[j, 0], edges[j, 1] = -sign * sedge[j][1], sign * sedge[j][0]
-        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
-    depth = [view.depth(c.T) for c in tri]
-    box = np.stack([pick(pick(screen[0][axis], screen[1][axis]), screen[2][axis])
-                    for pick in (np.minimum, np.maximum) for axis in range(2)])
-    first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]]) if len(owner) else np.zeros(0, np.int64)
+    # A planar convex quad whose corners all face one way (everywhere but at
+    # the outline, on a sphere) is one occluder: its two triangles' covers
+    # join at the diagonal, and which side is on is the same everywhere.
+    whole = _whole_quads(k, tri, owner, normal, facing, frame.tolerance)
+    single = np.ones(len(owner), dtype=bool)
+    single[whole] = single[whole + 1] = False
+    parts = []
+    if len(whole):
+        quad = [tri[0][:, whole], tri[1][:, whole], tri[2][:, whole], tri[2][:, whole + 1]]
+        parts.append(_polygons(quad, [screen[0][:, whole], screen[1][:, whole], screen[2][:, whole],
+                                      screen[2][:, whole + 1]], normal[:, whole], None,
+                               np.where(facing[0][whole] > 0, 1.0, -1.0), view, k,
+                               extra=np.sqrt(_dot(quad[2] - quad[0], quad[2] - quad[0]))))
+        parts[-1].update(front=front[whole], closed=closed[whole], covers=covers[whole], ahead=ahead[whole],
+                         turns=facing[0][whole] < 0, first=np.arange(len(whole)), many=np.ones(len(whole), np.int64))
+    if single.any() or not parts:
+        pick = np.flatnonzero(single)
+        part = _polygons([c[:, pick] for c in tri], [c[:, pick] for c in screen], normal[:, pick],
+                         [f[pick] for f in facing], None, view, max(k, 3) if parts else 3)
+        owned = owner[pick]
+        first = np.flatnonzero(np.r_[True, owned[1:] != owned[:-1]]) if len(owned) else np.zeros(0, np.int64)
+        part.update(front=front[pick], closed=closed[pick], covers=covers[pick], ahead=ahead[pick],
+                    turns=np.minimum(np.minimum(facing[0][pick], facing[1][pick]), facing[2][pick]) <= 0,
+                    first=first, many=np.diff(np.r_[first, len(owned)]))
+        parts.append(part)
+    offset = np.cumsum([0] + [len(q["ahead"]) for q in parts[:-1]])
+    joined = {name: np.concatenate([q[name] for q in parts], axis=-1) for name in parts[0] if name not in ("first", "many")}
+    first = np.concatenate([q["first"] + o for q, o in zip(parts, offset)])
+    many = np.concatenate([q["many"] for q in parts])
+    box = joined["box"]
     return Occluders(
-        forms=forms, edges=edges, ahead=ahead, front=front, closed=closed, covers=covers, reach=reach,
-        turns=np.minimum(np.minimum(facing[0], facing[1]), facing[2]) <= 0,
-        depth=np.stack([np.minimum(np.minimum(*depth[:2]), depth[2]), np.maximum(np.maximum(*depth[:2]), depth[2])]),
-        box=box, cells=(first, np.diff(np.r_[first, len(owner)])),
+        forms=joined["forms"], edges=joined["edges"], ahead=joined["ahead"], front=joined["front"],
+        closed=joined["closed"], covers=joined["covers"], reach=joined["reach"], turns=joined["turns"],
+        depth=joined["depth"], box=box, cells=(first, many),
         cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
         if len(first) else (box[:2].T, box[2:].T),
-        spread=spread,
+        spread=joined["spread"],
         ground=getattr(frame, "ground", None))           # in view space, like the facets
+
+
+def _whole_quads(k, tri, owner, normal, facing, tolerance) -> np.ndarray:
+    """First triangles (indices) of the facets to keep as one quad: both fan
+    triangles kept, the fourth corner within ``tolerance`` of the first
+    triangle's plane, every corner turning the same way about the normal
+    (convex), and the four corners' smoothed normals all towards the eye or
+    all away (none edge-on)."""
+    if k != 4 or len(owner) < 2:
+        return np.zeros(0, np.int64)
+    first = np.flatnonzero(owner[1:] == owner[:-1])
+    second = first + 1
+    corners = [tri[0][:, first], tri[1][:, first], tri[2][:, first], tri[2][:, second]]
+    n = normal[:, first]
+    ok = np.abs(_dot(n, corners[3] - corners[0])) <= tolerance
+    for j in range(4):
+        turn = _cross(corners[(j + 1) % 4] - corners[j], corners[(j + 2) % 4] - corners[(j + 1) % 4])
+        ok &= _dot(turn, n) > 0
+    values = [facing[0][first], facing[1][first], facing[2][first], facing[2][second]]
+    ahead = np.minimum.reduce(values) > 0
+    away = np.maximum.reduce(values) < 0
+    return first[ok & (ahead | away)]
+
+
+def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None) -> dict:
+    """The forms of convex planar polygons (``corners``: ``k`` rows ``(3, m)``, in
+    order; ``screen``: their screen rows ``(2, m)``), as :class:`Occluders`
+    holds them, with ``edges_out >= k`` edge forms (the ones past ``k`` always
+    met). The facing form: through the corners' ``facing`` values (a
+    triangle: linear in its barycentric coordinates), or the constant
+    ``sign`` (a polygon facing one way throughout). ``extra``: another
+    length for ``reach`` (a quad's diagonal, its triangles' longest side)."""
+    count = len(corners)
+    m = corners[0].shape[1]
+    side = [corners[(j + 1) % count] - corners[j] for j in range(count)]   # edge j: corner j to j + 1
+    lengths = [np.sqrt(_dot(e, e)) for e in side]
+    reach = np.maximum.reduce(lengths + ([extra] if extra is not None else []))
+    inward, offsets = [], []
+    for j, e in enumerate(side):
+        v = _cross(normal, e)
+        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
+        offsets.append(_dot(inward[j], corners[j]))
+    forms = np.zeros((edges_out + 2, 4, m))
+    forms[0, :3], forms[0, 3] = normal, _dot(normal, corners[0])
+    for j in range(count):
+        forms[1 + j, :3], forms[1 + j, 3] = inward[j], offsets[j]
+    forms[1 + count:1 + edges_out, 3] = -1.0                                  # always met
+    last = edges_out + 1
+    if facing is not None:
+        for j in range(3):
+            height = _dot(inward[j], corners[(j + 2) % 3] - corners[j])
+            weight = facing[(j + 2) % 3] / np.where(np.abs(height) > 0, height, 1.0)   # the corner opposite edge j
+            forms[last, :3] += weight * inward[j]
+            forms[last, 3] += weight * offsets[j]
+    else:
+        forms[last, 3] = -sign
+    # A point within d of the plane and inside every edge pushed out by d lies
+    # in the polygon grown about its inside, whose corners move out by
+    # d / sin(half the corner's angle), and off the plane by d at most.
+    half_sine = None
+    for j in range(count):
+        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
+        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
+        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    sedge = [screen[(j + 1) % count] - screen[j] for j in range(count)]
+    area = sum(screen[j][0] * screen[(j + 1) % count][1] - screen[(j + 1) % count][0] * screen[j][1]
+               for j in range(count))
+    orient = np.sign(area)
+    edges = np.zeros((edges_out, 3, m))
+    for j in range(count):
+        edges[j, 0], edges[j, 1] = -orient * sedge[j][1], orient * sedge[j][0]
+        edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
+    edges[count:, 2] = -1.0                                                   # always met
+    depth = [view.depth(c.T) for c in corners]
+    return dict(forms=forms, edges=edges, reach=reach,
+                depth=np.stack([np.minimum.reduce(depth), np.maximum.reduce(depth)]),
+                box=np.stack([pick.reduce([c[axis] for c in screen]) for pick in (np.minimum, np.maximum)
+                              for axis in range(2)]),
+                spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6)
 
 
 def _deep_back(vertex, screen, facing, front, closed, covers, grow, every_vertex, every_closed) -> np.ndarray:
@@ -307,17 +386,23 @@ def _point_classes(points: np.ndarray) -> np.ndarray:
     if len(points) == 0:
         return np.zeros(0, np.int64)
     bits = np.ascontiguousarray(points + 0.0).view(np.uint64)       # (+ 0.0: -0.0 is 0.0)
+    columns = [np.ascontiguousarray(bits[:, axis]) for axis in range(3)]
     # A hash (wrapping arithmetic): each coordinate's high bits (the sign)
     # folded down before it is mixed in, or (-x, -y) would meet (x, y).
     key = np.zeros(len(points), np.uint64)
-    for axis in range(3):
-        column = bits[:, axis]
+    for column in columns:
         key = key * np.uint64(0x9E3779B97F4A7C15) + (column ^ (column >> np.uint64(29)))
-    order = np.argsort(key)
-    key, bits = key[order], bits[order]
+    # Sorted with each point's index in the low bits: one sort of values, no
+    # argsort (the hash keeps its high bits).
+    shift = np.uint64(max(int(len(points) - 1).bit_length(), 1))
+    packed = np.sort((key >> shift << shift) | np.arange(len(points), dtype=np.uint64))
+    order = (packed & ((np.uint64(1) << shift) - np.uint64(1))).astype(np.int64)
+    key = packed >> shift
     new = np.r_[True, key[1:] != key[:-1]]
-    if np.any(~new[1:] & np.any(bits[1:] != bits[:-1], axis=1)):
-        return same_points(points)
+    for column in columns:
+        ordered = column[order]
+        if np.any(~new[1:] & (ordered[1:] != ordered[:-1])):
+            return same_points(points)
     label = np.empty(len(points), np.int64)
     label[order] = np.cumsum(new) - 1
     return label
@@ -530,7 +615,8 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
     be nearby.
     """
     a, u, start, step = ends[0:3], ends[3:6], ends[6:8], ends[8:10]
-    rows = [0] + ([1, 2, 3] if nearby or on else []) + ([4] if on else [])
+    sides = found.edges.shape[0]
+    rows = [0] + (list(range(1, sides + 1)) if nearby or on else []) + ([sides + 1] if on else [])
     forms = np.take(found.forms[rows], tri, axis=2)
     value_a, value_u = _values(forms, a), _values(forms, u, offsets=False)
     plane_a, plane_u = value_a[0], value_u[0]
@@ -539,7 +625,7 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
     if covered:
         cover = _cover(start, step, plane_a, plane_u, found, tri, tolerance)
         parts.append((cover, (1, 0, 0, 0, 0)))          # far: covered by a front triangle ...
-    edge_a, edge_u = value_a[1:4], value_u[1:4]
+    edge_a, edge_u = value_a[1:sides + 1], value_u[1:sides + 1]
     if covered and nearby:
         # Nearby: within one of its edge lengths of the triangle.
         close = _within(plane_a, plane_u, edge_a, edge_u, np.maximum(found.reach[tri], near))
@@ -548,7 +634,7 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
         # On: within `near` of the triangle. Which way the smoothed surface
         # faces there: linear in t through its barycentric coordinates.
         lying = _within(plane_a, plane_u, edge_a, edge_u, near)
-        side_a, side_u = value_a[4], value_u[4]
+        side_a, side_u = value_a[sides + 1], value_u[sides + 1]
         on_front = _meet(lying, _interval([side_a], [side_u]))
         on_back = _meet(lying, _interval([-side_a], [-side_u]))
         front = found.front[tri]

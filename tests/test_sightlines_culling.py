@@ -84,7 +84,7 @@ def test_a_sphere_keeps_only_the_back_faces_that_reach_its_outline():
     every = sightlines.occluders(frame)
     kept = sightlines.occluders(frame, 0.5)
     back_every, back_kept = (~every.front).sum(), (~kept.front).sum()
-    assert back_every == 22650 and back_kept < 0.3 * back_every
+    assert back_every > 11250 and back_kept < 0.3 * back_every     # (11,250 back quads, a few split)
     # Each kept back face, grown by what a point within snap of it may stray
     # (spread * snap px), reaches the true outline, a circle.
     centre, radius = frame.view.project(np.zeros(3)), frame.view.zoom * 1.0
@@ -125,3 +125,25 @@ def test_meets_any_finds_every_meeting_box_and_errs_by_at_most_a_cell():
     span = max(high_a.max(), high_b.max()) - min(low_a.min(), low_b.min())
     cell = max(np.max(high_a - low_a, axis=1).mean() / 2, span / 511)
     assert not np.any(got & ~meeting(2 * cell))
+
+
+def seen_length(pieces, count):
+    return np.bincount(pieces.segment, (pieces.t1 - pieces.t0) * pieces.seen, minlength=count)
+
+
+def test_a_quad_hides_what_its_two_triangles_hide():
+    """A planar convex quad is one occluder; lines behind, through and on it are seen
+    as where the same quad given as two triangles stands."""
+    corners = np.array([[-1.0, -0.8, 0.0], [1.1, -0.9, 0.0], [0.9, 1.0, 0.0], [-1.2, 0.7, 0.0]])
+    quad = frame_of(svgfacets.mesh(corners, [[0, 1, 2, 3]], closed=False), alpha=50, azimuth=30)
+    halves = frame_of(svgfacets.mesh(corners, [[0, 1, 2], [0, 2, 3]], closed=False), alpha=50, azimuth=30)
+    assert sightlines.occluders(quad).forms.shape[2] == 1
+    assert sightlines.occluders(halves).forms.shape[2] == 2
+    rng = np.random.default_rng(5)
+    segments = rng.uniform([-1.5, -1.5, -1.0], [1.5, 1.5, 1.0], size=(300, 2, 3))
+    lying = rng.uniform([-0.6, -0.6, 0.0], [0.6, 0.6, 0.0], size=(100, 2, 3))       # in its plane, inside
+    for group in (segments, lying):
+        a = sightlines.cut(group, 0.25, quad, smooth=False)
+        b = sightlines.cut(group, 0.25, halves, smooth=False)
+        assert np.allclose(seen_length(a, len(group)), seen_length(b, len(group)), rtol=0, atol=1e-9)
+    assert seen_length(sightlines.cut(lying, 0.25, quad, smooth=False), len(lying)).min() == 1.0
