@@ -255,7 +255,8 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     sides = np.maximum(extent[:, 0], extent[:, 1])
     origin = np.minimum(low_a[:, :2].min(axis=0), low_b[:, :2].min(axis=0))
     span = float(max((np.maximum(high_a[:, :2].max(axis=0), high_b[:, :2].max(axis=0)) - origin).max(), 1e-300))
-    cell = max(float(np.median(sides)), span / 4096, 1e-300)
+    middle = (len(sides) - 1) // 2                     # (a median, by one partition)
+    cell = max(float(np.partition(sides, middle)[middle]), span / 4096, 1e-300)
     first_a, last_a = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_a, high_a))
     first_b, last_b = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_b, high_b))
     rows = int(max(last_a[:, 1].max(), last_b[:, 1].max())) + 1

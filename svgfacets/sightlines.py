@@ -154,17 +154,6 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         smooth = unit[:, vertex[corner]]
         shallow = _dot(smooth, normal) > np.cos(np.radians(CREASE))
         facing.append(_dot(np.where(shallow, smooth, normal), eye))
-    side = [tri[1] - tri[0], tri[2] - tri[1], tri[0] - tri[2]]               # edge k: corner k to k + 1
-    lengths = [np.sqrt(_dot(e, e)) for e in side]
-    # A point within d of the plane and inside every edge pushed out by d lies
-    # in the triangle grown about its incentre, whose corners move out by
-    # d / sin(half the corner's angle), and off the plane by d at most.
-    half_sine = None
-    for j in range(3):
-        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
-        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
-        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
-    spread = 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
     # Screen corners (by view.project, as the segments are).
     screen = [view.project(c.T).T for c in tri]
     area = ((screen[1][0] - screen[0][0]) * (screen[2][1] - screen[0][1])
@@ -172,16 +161,12 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     ahead = _dot(normal, eye)
     covers = front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
     if margin is not None:
-        keep &= ~_deep_back(vertex, screen, facing, front, closed, covers, spread * margin, every_vertex, every_closed)
-    if not keep.all():
-        tri, owner, normal, front, closed, covers, ahead = (
-            [c[:, keep] for c in tri], owner[keep], normal[:, keep], front[keep], closed[keep], covers[keep], ahead[keep])
-        facing, screen = [f[keep] for f in facing], [c[:, keep] for c in screen]
+        keep &= ~_deep_back(tri, vertex, screen, facing, front, closed, covers, margin, every_vertex, every_closed)
     # A planar convex quad whose corners all face one way (everywhere but at
     # the outline, on a sphere) is one occluder: its two triangles' covers
     # join at the diagonal, and which side is on is the same everywhere.
-    whole = _whole_quads(k, tri, owner, normal, facing, frame.tolerance)
-    single = np.ones(len(owner), dtype=bool)
+    whole = _whole_quads(k, tri, owner, keep, normal, facing, frame.tolerance)
+    single = keep.copy()
     single[whole] = single[whole + 1] = False
     parts = []
     if len(whole):
@@ -217,7 +202,7 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         ground=getattr(frame, "ground", None))           # in view space, like the facets
 
 
-def _whole_quads(k, tri, owner, normal, facing, tolerance) -> np.ndarray:
+def _whole_quads(k, tri, owner, keep, normal, facing, tolerance) -> np.ndarray:
     """First triangles (indices) of the facets to keep as one quad: both fan
     triangles kept, the fourth corner within ``tolerance`` of the first
     triangle's plane, every corner turning the same way about the normal
@@ -225,7 +210,7 @@ def _whole_quads(k, tri, owner, normal, facing, tolerance) -> np.ndarray:
     all away (none edge-on)."""
     if k != 4 or len(owner) < 2:
         return np.zeros(0, np.int64)
-    first = np.flatnonzero(owner[1:] == owner[:-1])
+    first = np.flatnonzero((owner[1:] == owner[:-1]) & keep[1:] & keep[:-1])
     second = first + 1
     corners = [tri[0][:, first], tri[1][:, first], tri[2][:, first], tri[2][:, second]]
     n = normal[:, first]
@@ -271,14 +256,6 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
             forms[last, 3] += weight * offsets[j]
     else:
         forms[last, 3] = -sign
-    # A point within d of the plane and inside every edge pushed out by d lies
-    # in the polygon grown about its inside, whose corners move out by
-    # d / sin(half the corner's angle), and off the plane by d at most.
-    half_sine = None
-    for j in range(count):
-        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
-        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
-        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
     sedge = [screen[(j + 1) % count] - screen[j] for j in range(count)]
     area = sum(screen[j][0] * screen[(j + 1) % count][1] - screen[(j + 1) % count][0] * screen[j][1]
                for j in range(count))
@@ -293,12 +270,26 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
                 depth=np.stack([np.minimum.reduce(depth), np.maximum.reduce(depth)]),
                 box=np.stack([pick.reduce([c[axis] for c in screen]) for pick in (np.minimum, np.maximum)
                               for axis in range(2)]),
-                spread=1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6)
+                spread=_spread(side, lengths))
 
 
-def _deep_back(vertex, screen, facing, front, closed, covers, grow, every_vertex, every_closed) -> np.ndarray:
+def _spread(side, lengths) -> np.ndarray:
+    """How far (per unit of ``d``) a point within ``d`` of a convex polygon's plane
+    and of its edges (``side``: edge vectors in order; ``lengths``) may lie from
+    the polygon: it lies in the polygon grown about its inside, whose corners
+    move out by ``d / sin(half the corner's angle)``, and off the plane by
+    ``d`` at most."""
+    half_sine = None
+    for j in range(len(side)):
+        cosine = -_dot(side[j], side[j - 1]) / np.maximum(lengths[j] * lengths[j - 1], 1e-300)
+        sine = np.sqrt(np.clip((1.0 - cosine) / 2.0, 0.0, 1.0))
+        half_sine = sine if half_sine is None else np.minimum(half_sine, sine)
+    return 1.0 + 1.0 / np.maximum(half_sine, 1e-300) + 1e-6
+
+
+def _deep_back(tri, vertex, screen, facing, front, closed, covers, margin, every_vertex, every_closed) -> np.ndarray:
     """``(T,) bool``: the back faces of closed shapes that can change nothing, for
-    segments judged within ``grow / spread`` px of a triangle (their ``snap``).
+    segments judged within ``margin`` px of a triangle (their ``snap``).
 
     A back face adds only *on* runs: on its back side (hidden), or on its
     front side where its smoothed normal turns to the eye. The second needs a
@@ -309,8 +300,8 @@ def _deep_back(vertex, screen, facing, front, closed, covers, grow, every_vertex
     fill the surface's outline, and their union ends only at their edges
     whose other side is a triangle that does not hide: both ends of such an
     edge are *mixed* points (met by triangles that hide and ones that do
-    not). A back face whose image, grown by ``grow`` px (where the points
-    within ``snap`` of it project), meets no edge of a hiding triangle with
+    not). A back face whose image, grown by ``margin`` times its spread (where
+    the points within ``snap`` of it project), meets no edge of a hiding triangle with
     a mixed end lies inside, and is left out.
 
     ``every_vertex``: the point labels of every triangle of three points,
@@ -337,10 +328,13 @@ def _deep_back(vertex, screen, facing, front, closed, covers, grow, every_vertex
         other.append(np.stack([screen[k][0][pick], screen[k][1][pick]], axis=1))
     p, q = np.concatenate(ends), np.concatenate(other)
     which = np.flatnonzero(candidate)
+    corners = [c[:, which] for c in tri]
+    side = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]]
+    grow = margin * _spread(side, [np.sqrt(_dot(e, e)) for e in side])
     low = np.stack([np.minimum(np.minimum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
-                    for axis in range(2)], axis=1) - grow[which, None]
+                    for axis in range(2)], axis=1) - grow[:, None]
     high = np.stack([np.maximum(np.maximum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
-                     for axis in range(2)], axis=1) + grow[which, None]
+                     for axis in range(2)], axis=1) + grow[:, None]
     candidate[which[meets_any(low, high, np.minimum(p, q), np.maximum(p, q))]] = False
     return candidate
 
@@ -453,13 +447,16 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     seg, cell = box_pairs(low, high, *found.cell_box)
     first, many = found.cells
     many = many[cell]
+    alone = many == 1                    # a facet of one occluder: its box is the facet's, met
+    seg_alone, tri_alone = seg[alone], first[cell[alone]]
+    seg, cell, many = seg[~alone], cell[~alone], many[~alone]
     seg = np.repeat(seg, many)
     tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
     meet = np.ones(len(seg), dtype=bool)
     for axis in range(2):
         meet &= (np.take(found.box[axis], tri) <= np.take(high[:, axis], seg))
         meet &= (np.take(low[:, axis], seg) <= np.take(found.box[2 + axis], tri))
-    seg, tri = seg[meet], tri[meet]
+    seg, tri = np.concatenate([seg_alone, seg[meet]]), np.concatenate([tri_alone, tri[meet]])
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.
     rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
