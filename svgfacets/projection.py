@@ -101,13 +101,14 @@ class View:
 
     def project(self, points: np.ndarray) -> np.ndarray:
         """View space ``(..., 3)`` -> screen ``(..., 2)`` in px, y growing downwards."""
-        x = self.origin[0] + self.zoom * (points @ self.right)
-        y = self.origin[1] - self.zoom * (points @ self.up)
-        return np.stack([x, y], axis=-1)
+        flat = points.reshape(-1, 3)           # (one matrix product: a stack of them is slower)
+        x = self.origin[0] + self.zoom * (flat @ self.right)
+        y = self.origin[1] - self.zoom * (flat @ self.up)
+        return np.stack([x, y], axis=-1).reshape(points.shape[:-1] + (2,))
 
     def depth(self, points: np.ndarray) -> np.ndarray:
         """Signed depth ``(...)`` of view-space points, larger = farther from the eye."""
-        return -(points @ self.eye)
+        return -(points.reshape(-1, 3) @ self.eye).reshape(points.shape[:-1])
 
     # -- perspective -------------------------------------------------------
 

@@ -96,37 +96,18 @@ def overlay(frame) -> Overlay:
     strokes = [s for s in strokes if len(s.points)]
     # One segment array for everything: the polylines' segments, then a
     # point-like segment per marker and label.
-    segments, owner, snaps, smooth, links = [], [], [], [], []
-    for number, s in enumerate(strokes):
-        inner = np.ones(len(s.points) - 1, dtype=bool)
-        inner[s.starts[1:-1] - 1] = False                      # no segment between two polylines
-        first = np.flatnonzero(inner)
-        a, b = s.points[first], s.points[first + 1]
-        if s.world:             # in front of a perspective camera's near plane, into view space
-            a, b, kept = frame.view.clip_segments(a, b)
-            first, a, b = first[kept], frame.view.warp(a), frame.view.warp(b)     # a, b: the kept ones
-            if s.arrow != "none":       # an end behind the near plane is cut off: no head at the cut
-                s.heads = tuple(bool(v) for v in _in_front(frame.view, s.points[[0, -1]]))
-        links.append(np.r_[False, first[1:] == first[:-1] + 1])     # continues the segment before it
-        segments.append(np.stack([a, b], axis=1))
-        owner.append(np.full(len(first), number))
-        snaps.append(np.full(len(first), s.snap))
-        smooth.append(np.full(len(first), s.smooth))
+    segments, owner, snaps, smooth, links = _stroke_segments(strokes, frame.view)
     anchors = np.array([p.at for p in points] + [lab.at for lab in labels], dtype=float).reshape(-1, 3)
     before_eye = _in_front(frame.view, anchors)
     anchors = frame.view.warp(np.where(before_eye[:, None], anchors, frame.view.target if
                                        frame.view.distance is not None else 0.0))
-    segments.append(np.stack([anchors, anchors], axis=1))
-    owner.append(np.full(len(anchors), -1))
-    snaps.append(np.full(len(anchors), 0.25))
-    smooth.append(np.ones(len(anchors), dtype=bool))
-    links.append(np.zeros(len(anchors), dtype=bool))
-    link = np.concatenate(links)
-    segments = np.concatenate(segments)
-    owner = np.concatenate(owner)
-    snaps = np.concatenate(snaps)
+    link = np.concatenate([links, np.zeros(len(anchors), dtype=bool)])
+    segments = np.concatenate([segments, np.stack([anchors, anchors], axis=1)])
+    owner = np.concatenate([owner, np.full(len(anchors), -1)])
+    snaps = np.concatenate([snaps, np.full(len(anchors), 0.25)])
+    smooth = np.concatenate([smooth, np.ones(len(anchors), dtype=bool)])
     found = occluders(frame, float(snaps.max()) if len(snaps) else None)
-    pieces = cut(segments, snaps, frame, found, smooth=np.concatenate(smooth))
+    pieces = cut(segments, snaps, frame, found, smooth=smooth)
     result = Overlay()
     screen = frame.view.project(segments)
     units = frame.units
@@ -152,6 +133,40 @@ def overlay(frame) -> Overlay:
             lab = Label(text=p.label, at=p.at, offset=(p.size / 2 + 3, -p.size / 2 - 2), color=p.color)
             result.captions.append(_caption(lab, place, frame, ink, 1.0 if seen or p.hidden == "show" else FAINT))
     return result
+
+
+def _stroke_segments(strokes, view):
+    """Every stroke's segments at once, in view space: ``(segments (S, 2, 3), owner,
+    snap, smooth, link)``, ``link`` where a segment continues the one before it.
+
+    A segment joins two points in a row of one polyline; a stroke in the
+    world is cut to the perspective camera's near plane and warped (an arrow
+    keeps no head at an end cut off); the facets' edges are in view space.
+    """
+    if not strokes:
+        return np.zeros((0, 2, 3)), np.zeros(0, np.int64), np.zeros(0), np.zeros(0, bool), np.zeros(0, bool)
+    counts = np.array([len(s.points) for s in strokes])
+    base = np.cumsum(counts) - counts
+    points = np.concatenate([s.points for s in strokes]).astype(float, copy=False)
+    inner = np.ones(max(len(points) - 1, 0), dtype=bool)
+    breaks = [base[1:] - 1] + [s.starts[1:-1] - 1 + b for s, b in zip(strokes, base)]
+    inner[np.concatenate(breaks).astype(np.int64)] = False          # no segment between two polylines
+    first = np.flatnonzero(inner)
+    stroke = np.repeat(np.arange(len(strokes)), counts)[first]
+    a, b = points[first], points[first + 1]
+    world = np.array([s.world for s in strokes])[stroke]
+    kept = np.ones(len(first), dtype=bool)
+    if world.any():             # in front of a perspective camera's near plane, into view space
+        a_world, b_world, kept_world = view.clip_segments(a[world], b[world])
+        kept[world] = kept_world
+        a[world & kept], b[world & kept] = view.warp(a_world), view.warp(b_world)
+    first, stroke, a, b = first[kept], stroke[kept], a[kept], b[kept]
+    for s in strokes:
+        if s.world and s.arrow != "none":       # an end behind the near plane is cut off: no head at the cut
+            s.heads = tuple(bool(v) for v in _in_front(view, s.points[[0, -1]]))
+    link = np.r_[False, first[1:] == first[:-1] + 1] if len(first) else np.zeros(0, dtype=bool)
+    return (np.stack([a, b], axis=1), stroke, np.array([s.snap for s in strokes], dtype=float)[stroke],
+            np.array([s.smooth for s in strokes], dtype=bool)[stroke], link)
 
 
 def _in_front(view, points) -> np.ndarray:
