@@ -662,14 +662,22 @@ def _cover(start, step, plane_a, plane_u, found: Occluders, tri, tolerance):
 
 def _covered(rows, seg, tri, found: Occluders, tolerance) -> np.ndarray:
     """``(m,) bool``: whether triangle ``tri[i]`` covers any of segment ``seg[i]``."""
-    result = []
+    result = np.zeros(len(seg), dtype=bool)
     for i in range(0, len(seg), CHUNK):
         s, t = seg[i:i + CHUNK], tri[i:i + CHUNK]
-        ends = np.take(rows, s, axis=1)
+        # The plane first: nearer than the segment at neither end (a linear
+        # difference), it covers none of it; the screen edges only for the rest.
         plane = np.take(found.forms[0], t, axis=1)
-        plane_a, plane_u = _values([plane], ends[0:3])[0], _values([plane], ends[3:6], offsets=False)[0]
-        result.append(_cover(ends[6:8], ends[8:10], plane_a, plane_u, found, t, tolerance)[2])
-    return np.concatenate(result) if result else np.zeros(0, dtype=bool)
+        start, step = np.take(rows[0:3], s, axis=1), np.take(rows[3:6], s, axis=1)
+        plane_a, plane_u = _values([plane], start)[0], _values([plane], step, offsets=False)[0]
+        ahead = found.ahead[t]
+        way, slack = np.where(ahead < 0, -1.0, 1.0), tolerance * np.abs(ahead)
+        ahead_a = -way * plane_a - slack
+        maybe = np.flatnonzero(((ahead_a >= 0) | (ahead_a - way * plane_u >= 0)) & found.covers[t])
+        screen = np.take(rows[6:10], s[maybe], axis=1)
+        result[i + maybe] = _cover(screen[0:2], screen[2:4], plane_a[maybe], plane_u[maybe], found, t[maybe],
+                                   tolerance)[2]
+    return result
 
 
 def _only(interval, mask):
