@@ -2,14 +2,15 @@
 
 The globe is the seed's 150 x 150 sphere with 36 meridians and 17 parallels
 of 400 samples each (about 21,000 segments). Reports, in one run, the
-median render times of the sphere alone and of the globe and their ratio;
+median render times of the sphere alone and of the globe and the median of
+their ratios, the two rendered in turn;
 and, when matplotlib is installed, the wrong line pixels of svgfacets' and
 of matplotlib's globe (``plot_surface`` plus one ``plot`` per curve)
 against the same oracle: every curve sampled every 0.2 px and tested
 against every facet (:func:`svgfacets.measure.oracle.seen_by_brute_force`
 on a 48 x 24 sphere, which both tools draw).
 
-    python benchmarks/lines.py [--runs 3] [--size 800]
+    python benchmarks/lines.py [--runs 9] [--size 800]
 """
 
 from __future__ import annotations
@@ -47,13 +48,19 @@ def scene(size: int, lines: bool, sphere=None, color="#0000ff", width=1.5):
     return svgfacets.Scene([sphere, *marks], canvas=svgfacets.Canvas(width=size, height=size, background="#ffffff"))
 
 
-def timed(function, runs):
-    times = []
+def interleaved(first, second, runs):
+    """Median times of ``first()`` and ``second()`` run in turn ``runs`` times
+    (after one warm-up each), and the median of each round's ratio: the two
+    see the same load, which on a shared machine drifts between rounds."""
+    first(), second()
+    times = [], []
     for _ in range(runs):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        for function, found in zip((first, second), times):
+            start = time.perf_counter()
+            function()
+            found.append(time.perf_counter() - start)
+    ratios = [b / a for a, b in zip(*times)]
+    return statistics.median(times[0]), statistics.median(times[1]), statistics.median(ratios)
 
 
 def line_mask(image):
@@ -152,15 +159,14 @@ def wrong_pixels(image, must, never):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--size", type=int, default=800)
     args = parser.parse_args()
     alone, globe = scene(args.size, False), scene(args.size, True)
     segments = sum(len(c) - 1 for c in curves())
-    t_alone = timed(lambda: svgfacets.render(alone), args.runs)
-    t_globe = timed(lambda: svgfacets.render(globe), args.runs)
-    print(f"sphere alone: {t_alone:.2f} s; globe ({segments} segments): {t_globe:.2f} s; "
-          f"ratio {t_globe / t_alone:.2f} (median of {args.runs})")
+    t_alone, t_globe, ratio = interleaved(lambda: svgfacets.render(alone), lambda: svgfacets.render(globe), args.runs)
+    print(f"sphere alone: {t_alone:.3f} s; globe ({segments} segments): {t_globe:.3f} s; "
+          f"ratio {ratio:.2f} (median of {args.runs} interleaved rounds)")
     # Wrong line pixels on a sphere both tools can draw alike: 48 x 24 facets.
     steps = (48, 24)
     coarse = scene(args.size, True, svgfacets.sphere(meridians=steps[0], parallels=steps[1]))
