@@ -520,13 +520,14 @@ def _keep_events(events, mask):
 
 
 def _covered_whole(count, events) -> np.ndarray:
-    """``(count,) bool``: the segments the cover intervals ``events`` (starts, then
-    ends, as :func:`_events` gives them) cover from 0 to 1: sorted by segment
-    and start, no start beyond the ends before it (a running maximum, offset
-    by twice the segment number, so that it runs per segment)."""
-    seg, t = events[0], events[1]
-    half = len(seg) // 2
-    seg, lo, hi = seg[:half], t[:half], t[half:]
+    """``(count,) bool``: the segments the cover intervals ``events`` cover from 0
+    to 1: sorted by segment and start, no start beyond the ends before it (a
+    running maximum, offset by twice the segment number, so that it runs per
+    segment). Starts carry odd codes, ends even ones, each in the order of
+    the other (:func:`_events`, chunk after chunk)."""
+    start = events[2] % 2 == 1
+    seg, lo, hi = events[0][start], events[1][start], events[1][~start]
+    half = len(seg)
     full = np.zeros(count, dtype=bool)
     if half == 0:
         return full

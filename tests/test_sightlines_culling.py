@@ -147,3 +147,26 @@ def test_a_quad_hides_what_its_two_triangles_hide():
         b = sightlines.cut(group, 0.25, halves, smooth=False)
         assert np.allclose(seen_length(a, len(group)), seen_length(b, len(group)), rtol=0, atol=1e-9)
     assert seen_length(sightlines.cut(lying, 0.25, quad, smooth=False), len(lying)).min() == 1.0
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_runs_do_not_depend_on_how_many_pairs_are_worked_at_a_time(monkeypatch, closed):
+    """Pairs are worked CHUNK at a time; the segments covered from end to end are read from
+    every chunk's intervals (a bug once paired one chunk's starts with another's ends)."""
+    sphere = svgfacets.sphere(meridians=32, parallels=16)
+    shape = sphere if closed else svgfacets.mesh(*_open_hemisphere(sphere), closed=False)
+    frame = frame_of(shape, alpha=30, azimuth=45)
+    segments = np.concatenate([globe_segments(60), random_segments(300, 9)])
+    whole = sightlines.cut(segments, 0.25, frame, smooth=closed)
+    monkeypatch.setattr(sightlines, "CHUNK", 97)
+    chunked = sightlines.cut(segments, 0.25, frame, smooth=closed)
+    assert np.array_equal(whole.segment, chunked.segment) and np.array_equal(whole.seen, chunked.seen)
+    assert np.allclose(whole.t0, chunked.t0, rtol=0, atol=1e-12) and np.allclose(whole.t1, chunked.t1, rtol=0, atol=1e-12)
+    assert (~whole.seen).sum() > 100
+
+
+def _open_hemisphere(sphere):
+    corners = svgfacets.prepare(svgfacets.Scene([sphere])).world.corners
+    keep = corners[:, :, 2].mean(axis=1) > -0.2            # an open bowl, two-sided
+    vertices = corners[keep].reshape(-1, 3)
+    return vertices, np.arange(len(vertices)).reshape(-1, corners.shape[1])
