@@ -35,6 +35,19 @@ cells the size of a typical facet) against each facet's screen box, then
 each of its triangles whose own box the segment's (widened by ``snap``)
 meets; pairs whose depth ranges show they can add nothing, or only a
 cover, are settled before any interval is made (:func:`_settle`).
+
+Work that cannot change what is seen is left out, each shortcut checked
+against the full rule (``tests/test_sightlines_culling.py``):
+
+- back faces deep inside a closed shape's outline (:func:`_deep_back`);
+- a planar convex quad turned one way throughout is one occluder, not two
+  triangles (:func:`_whole_quads`);
+- far covers first: a segment they cover from end to end drops its other
+  pairs; the other pairs' covers next, cheap, and their nearby and *on*
+  parts only where a cover is found, or where the segment may lie on a side
+  turned away; *on front* runs only for segments that something may hide
+  nearby or that lie on such a side;
+- only segments with events are swept; the rest are one run each.
 """
 
 from __future__ import annotations
