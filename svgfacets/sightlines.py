@@ -82,29 +82,32 @@ class Pieces:
 
 @dataclass
 class Occluders:
-    """The frame's facets as triangles, and the ground, ready to cut segments.
+    """The frame's facets as convex polygons, and the ground, ready to cut segments.
 
-    Each triangle carries the linear forms every pair evaluates (so that no
-    pair recomputes them), coordinates first so that a pair's gather gives
-    contiguous rows: ``forms (5, 4, T)``, form ``k`` giving for a
-    view-space point ``p`` the value ``forms[k, :3] . p - forms[k, 3]``:
+    Each occluder (a triangle, or a planar convex quad turned one way
+    throughout; ``E`` edges, 3 or 4, a triangle among quads repeating an
+    edge that is always met) carries the linear forms every pair evaluates
+    (so that no pair recomputes them), coordinates first so that a pair's
+    gather gives contiguous rows: ``forms (E + 2, 4, T)``, form ``k`` giving
+    for a view-space point ``p`` the value ``forms[k, :3] . p - forms[k, 3]``:
     its signed distance from the plane (towards the side seen for a front
-    triangle, outwards for a back one), its distances inside the three
-    edges in the plane (edge ``k`` from corner ``k`` to ``k + 1``), and the
-    facing of the smoothed normal there (``normal . eye``, linear through
-    the barycentric coordinates; closed shapes' corner normals are smoothed
-    across shallow edges); ``edges (3, 3, T)`` the same for the screen
-    edges at a screen point (``>= 0`` inside, scaled by twice the area).
+    one, outwards for a back one), its distances inside the ``E`` edges in
+    the plane (edge ``k`` from corner ``k`` to ``k + 1``), and the facing of
+    the smoothed normal there (``normal . eye``: for a triangle linear
+    through the barycentric coordinates, closed shapes' corner normals
+    smoothed across shallow edges; for a quad its sign, the same at every
+    corner); ``edges (E, 3, T)`` the same for the screen edges at a screen
+    point (``>= 0`` inside, scaled by twice the area).
     """
 
-    forms: np.ndarray        # (5, 4, T): plane, three edges, smoothed facing
-    edges: np.ndarray        # (3, 3, T): screen edges
+    forms: np.ndarray        # (E + 2, 4, T): plane, E edges, smoothed facing
+    edges: np.ndarray        # (E, 3, T): screen edges
     ahead: np.ndarray        # (T,) normal . eye
     front: np.ndarray        # (T,) bool: facing the eye (or two-sided)
     closed: np.ndarray       # (T,) bool: of a closed shape
     covers: np.ndarray       # (T,) bool: can hide what lies behind (front, not edge-on)
     turns: np.ndarray        # (T,) bool: a corner's smoothed normal not towards the eye
-    reach: np.ndarray        # (T,) longest edge
+    reach: np.ndarray        # (T,) longest edge (of a quad, or its diagonal: its triangles')
     depth: np.ndarray        # (2, T) nearest and farthest corner depth
     box: np.ndarray          # (4, T) least x and y of the screen corners, then greatest
     spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
@@ -120,8 +123,9 @@ CREASE = 30.0
 
 
 def occluders(frame, margin: float | None = None) -> Occluders:
-    """The frame's facets as triangles: front-facing (two-sided ones always) and the
-    back faces of closed shapes; degenerate triangles left out.
+    """The frame's facets as occluders (triangles, and quads where one serves:
+    :func:`_whole_quads`): front-facing (two-sided ones always) and the back
+    faces of closed shapes; degenerate triangles left out.
 
     ``margin``: the largest ``snap`` (px) of the segments to be cut. Given,
     the back faces that can change nothing for such segments are left out
