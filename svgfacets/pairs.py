@@ -315,9 +315,10 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     lie within one cell of one: the answer may err towards meeting, never away).
 
     Boxes are ``(n, 2)`` lows and highs. The second set's boxes are counted
-    into a grid of at most 512 x 512 cells (a difference array and two
-    cumulative sums), and each box of the first set reads the cells it spans
-    in one look-up of the grid's summed-area table: no pairs are made.
+    into a grid of cells half the first set's mean box (at most 512 x 512
+    cells; a difference array and two cumulative sums), and each box of the
+    first set reads the cells it spans in one look-up of the grid's
+    summed-area table: no pairs are made.
     """
     meets = np.zeros(len(low_a), dtype=bool)
     if len(low_a) == 0 or len(low_b) == 0:
@@ -327,7 +328,7 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     extent = high_a - low_a
     typical = float(np.maximum(extent[:, 0], extent[:, 1]).mean())
     cell = max(typical / 2.0, float(span.max()) / 511.0, 1e-300)
-    shape = tuple(int(v) for v in np.floor(span / cell)) + np.array([2, 2])
+    shape = np.floor(span / cell).astype(np.int64) + 2
     first_b, last_b = (np.clip(np.floor((v - origin) / cell).astype(np.int64), 0, shape - 2) for v in (low_b, high_b))
     count = np.zeros(int(shape[0] * shape[1]), dtype=np.int64)
     for x, y, weight in ((first_b[:, 0], first_b[:, 1], 1), (last_b[:, 0] + 1, first_b[:, 1], -1),
