@@ -237,6 +237,9 @@ def separated(first: np.ndarray, second: np.ndarray, slack: float) -> np.ndarray
 #: Box records (box, cell) made at a time by :func:`box_pairs`.
 RECORD_CHUNK = 2_000_000
 
+#: Candidate pairs tested at a time by :func:`box_pairs` (their work arrays stay in cache).
+CANDIDATE_CHUNK = 1 << 16
+
 
 def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray):
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
@@ -247,26 +250,32 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     the first cell the two boxes share, so each comes once, and only if the
     boxes overlap in every coordinate. Returns index arrays, ``i`` in
     ascending order (``j`` in the order of the cells, the same every time).
+
+    Worked on columns (numpy is many times slower on an ``(n, 2)`` array's
+    axis than on a contiguous one); every candidate is first tested on its
+    first two coordinates rounded outwards to float32 and packed in pairs
+    (one 8-byte gather per corner), then the few left exactly.
     """
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if len(low_a) == 0 or len(low_b) == 0:
         return empty
-    extent = np.maximum(high_b[:, :2] - low_b[:, :2], 0)
-    sides = np.maximum(extent[:, 0], extent[:, 1])
-    origin = np.minimum(low_a[:, :2].min(axis=0), low_b[:, :2].min(axis=0))
-    span = float(max((np.maximum(high_a[:, :2].max(axis=0), high_b[:, :2].max(axis=0)) - origin).max(), 1e-300))
+    dims = low_a.shape[1]
+    la, ha, lb, hb = ([np.ascontiguousarray(v[:, axis], dtype=float) for axis in range(dims)]
+                      for v in (low_a, high_a, low_b, high_b))
+    sides = np.maximum(np.maximum(hb[0] - lb[0], 0), np.maximum(hb[1] - lb[1], 0))
+    origin = [np.minimum(la[axis].min(), lb[axis].min()) for axis in range(2)]
+    span = float(max(max(np.maximum(ha[axis].max(), hb[axis].max()) - origin[axis] for axis in range(2)), 1e-300))
     middle = (len(sides) - 1) // 2                     # (a median, by one partition)
     cell = max(float(np.partition(sides, middle)[middle]), span / 4096, 1e-300)
-    first_a, last_a = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_a, high_a))
-    first_b, last_b = (np.floor((v[:, :2] - origin) / cell).astype(np.int64) for v in (low_b, high_b))
-    rows = int(max(last_a[:, 1].max(), last_b[:, 1].max())) + 1
-    owner_b, cx_b, cy_b = _records(first_b, last_b)
+    first_a, last_a = ([np.floor((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (la, ha))
+    first_b, last_b = ([np.floor((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (lb, hb))
+    rows = int(max(last_a[1].max(), last_b[1].max())) + 1
     # Per record of the second set: whether its cell is the box's first in x
-    # (1) and in y (2); records, and the boxes' bounds (one array per bound),
-    # in key order: candidates then read runs of them, not scattered rows.
-    corner_b = _corner(cx_b, cy_b, first_b[owner_b])
+    # (1) and in y (2); records, and the boxes' bounds, in key order:
+    # candidates then read runs of them, not scattered rows.
+    owner_b, cx_b, cy_b, corner_b = _records(first_b, last_b)
     key_b = cx_b * rows + cy_b
-    cells = int(max(last_a[:, 0].max(), last_b[:, 0].max()) + 1) * rows
+    cells = int(max(last_a[0].max(), last_b[0].max()) + 1) * rows
     # (a radix sort for small grids; each cell's run of records found by
     # one lookup in a table of cells where that table is not much larger)
     order = np.argsort(key_b.astype(np.uint16) if cells <= 2 ** 16 else key_b, kind="stable")
@@ -275,18 +284,16 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     if cells <= 4 * len(key_b) + 1_000_000:
         sizes = np.bincount(key_b, minlength=cells)
         table = (np.cumsum(sizes) - sizes, sizes)
-    bounds_b = [(low_b[owner_b, axis], high_b[owner_b, axis]) for axis in range(low_b.shape[1])]
-    bounds_a = [(np.ascontiguousarray(low_a[:, axis]), np.ascontiguousarray(high_a[:, axis]))
-                for axis in range(low_a.shape[1])]
+    packed_a, packed_b = _packed(la, ha), _packed(lb, hb)
+    packed_b = [p[owner_b] for p in packed_b]
     found_a, found_b = [], []
-    across = last_a - first_a + 1
-    per_box = across[:, 0] * across[:, 1]
+    per_box = (last_a[0] - first_a[0] + 1) * (last_a[1] - first_a[1] + 1)
     reach = np.cumsum(per_box)
     cuts = np.searchsorted(reach, np.arange(RECORD_CHUNK, int(reach[-1]), RECORD_CHUNK))
     for start, stop in zip(np.r_[0, cuts], np.r_[cuts, len(low_a)]):
         if stop <= start:
             continue
-        owner, cx, cy = _records(first_a[start:stop], last_a[start:stop])
+        owner, cx, cy, corner = _records([f[start:stop] for f in first_a], [f[start:stop] for f in last_a])
         owner += start
         key = cx * rows + cy
         if table is None:
@@ -294,20 +301,53 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
             count = np.searchsorted(key_b, key, "right") - begin
         else:
             begin, count = table[0][key], table[1][key]
-        corner = _corner(cx, cy, first_a[owner])
         # A record's cell is the pair's first shared one where, in each
-        # coordinate, it is the first cell of one of the two boxes.
-        record = np.repeat(np.arange(len(key)), count)
-        at = np.arange(len(record)) - np.repeat(np.cumsum(count) - count - begin, count)
-        once = (corner[record] | corner_b[at]) == 3
-        record, at = record[once], at[once]
-        i = owner[record]
-        meet = np.ones(len(i), dtype=bool)
-        for (low, high), (low_i, high_i) in zip(bounds_b, bounds_a):
-            meet &= (low_i[i] <= high[at]) & (low[at] <= high_i[i])
-        found_a.append(i[meet])
-        found_b.append(owner_b[at[meet]])
-    return np.concatenate(found_a), np.concatenate(found_b)
+        # coordinate, it is the first cell of one of the two boxes. (A
+        # record's own values are repeated over its run, not gathered; the
+        # few candidates kept are found once, not masked array by array;
+        # worked a cache-sized run of records at a time.)
+        low_r, high_r = (np.take(p, owner) for p in packed_a)
+        total = np.cumsum(count)
+        steps = np.searchsorted(total, np.arange(CANDIDATE_CHUNK, int(total[-1]), CANDIDATE_CHUNK), "right")
+        for first, last in zip(np.r_[0, steps], np.r_[steps, len(key)]):
+            if last <= first:
+                continue
+            run = count[first:last]
+            at = np.arange(int(run.sum())) - np.repeat(np.cumsum(run) - run - begin[first:last], run)
+            keep = (np.repeat(corner[first:last], run) | np.take(corner_b, at)) == 3
+            keep &= _meet_packed(np.repeat(low_r[first:last], run), np.repeat(high_r[first:last], run),
+                                 np.take(packed_b[0], at), np.take(packed_b[1], at))
+            hit = np.flatnonzero(keep)
+            i, j = np.take(np.repeat(owner[first:last], run), hit), np.take(owner_b, np.take(at, hit))
+            meet = np.ones(len(i), dtype=bool)
+            for axis in range(dims):
+                meet &= (la[axis][i] <= hb[axis][j]) & (lb[axis][j] <= ha[axis][i])
+            found_a.append(i[meet])
+            found_b.append(j[meet])
+    return (np.concatenate(found_a), np.concatenate(found_b)) if found_a else empty
+
+
+def _packed(low, high):
+    """Each box's first two coordinates as float32, lows rounded down and highs
+    up (moved out by more than half a float32 step, then rounded to the
+    nearest: a test on them errs only towards meeting), the two of a corner
+    packed in one uint64 each."""
+    out = []
+    for columns, sign in ((low, -1.0), (high, 1.0)):
+        pair = np.empty((len(columns[0]), 2), dtype=np.float32)
+        for axis in range(2):
+            moved = columns[axis] + sign * (np.abs(columns[axis]) * 2.0 ** -22 + 1e-30)
+            moved = np.minimum(moved, 3e38) if sign < 0 else np.maximum(moved, -3e38)
+            moved[np.abs(moved) > 3e38] = sign * np.inf             # (beyond float32, outwards)
+            pair[:, axis] = moved
+        out.append(pair.view(np.uint64).ravel())
+    return out
+
+
+def _meet_packed(low_a, high_a, low_b, high_b) -> np.ndarray:
+    """``(m,) bool``: which pairs of packed boxes (:func:`_packed`) overlap in both coordinates."""
+    both = (low_a.view(np.float32) <= high_b.view(np.float32)) & (low_b.view(np.float32) <= high_a.view(np.float32))
+    return both.view(np.uint16) == 0x0101
 
 
 def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray) -> np.ndarray:
@@ -323,35 +363,40 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     meets = np.zeros(len(low_a), dtype=bool)
     if len(low_a) == 0 or len(low_b) == 0:
         return meets
-    origin = np.minimum(low_a.min(axis=0), low_b.min(axis=0))
-    span = np.maximum(np.maximum(high_a.max(axis=0), high_b.max(axis=0)) - origin, 0.0)
-    extent = high_a - low_a
-    typical = float(np.maximum(extent[:, 0], extent[:, 1]).mean())
-    cell = max(typical / 2.0, float(span.max()) / 511.0, 1e-300)
-    shape = np.floor(span / cell).astype(np.int64) + 2
-    first_b, last_b = (np.clip(np.floor((v - origin) / cell).astype(np.int64), 0, shape - 2) for v in (low_b, high_b))
-    count = np.zeros(int(shape[0] * shape[1]), dtype=np.int64)
-    for x, y, weight in ((first_b[:, 0], first_b[:, 1], 1), (last_b[:, 0] + 1, first_b[:, 1], -1),
-                         (first_b[:, 0], last_b[:, 1] + 1, -1), (last_b[:, 0] + 1, last_b[:, 1] + 1, 1)):
+    # Column by column (as box_pairs).
+    la, ha, lb, hb = ([np.ascontiguousarray(v[:, axis], dtype=float) for axis in range(2)]
+                      for v in (low_a, high_a, low_b, high_b))
+    origin = [np.minimum(la[axis].min(), lb[axis].min()) for axis in range(2)]
+    span = [max(float(np.maximum(ha[axis].max(), hb[axis].max()) - origin[axis]), 0.0) for axis in range(2)]
+    typical = float(np.maximum(ha[0] - la[0], ha[1] - la[1]).mean())
+    cell = max(typical / 2.0, max(span) / 511.0, 1e-300)
+    shape = [int(np.floor(span[axis] / cell)) + 2 for axis in range(2)]
+
+    def grid(columns):
+        return [np.clip(np.floor((columns[axis] - origin[axis]) / cell).astype(np.int64), 0, shape[axis] - 2)
+                for axis in range(2)]
+
+    (fx, fy), (lx, ly) = grid(lb), grid(hb)
+    count = np.zeros(shape[0] * shape[1], dtype=np.int64)
+    for x, y, weight in ((fx, fy, 1), (lx + 1, fy, -1), (fx, ly + 1, -1), (lx + 1, ly + 1, 1)):
         count += weight * np.bincount(x * shape[1] + y, minlength=len(count))
-    covered = (count.reshape(tuple(shape)).cumsum(axis=0).cumsum(axis=1) > 0).astype(np.int32)
+    covered = (count.reshape(shape).cumsum(axis=0).cumsum(axis=1) > 0).astype(np.int32)
     table = np.zeros((shape[0] + 1, shape[1] + 1), dtype=np.int32)
     table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
-    first_a, last_a = (np.clip(np.floor((v - origin) / cell).astype(np.int64), 0, shape - 2) for v in (low_a, high_a))
-    inside = (table[last_a[:, 0] + 1, last_a[:, 1] + 1] - table[first_a[:, 0], last_a[:, 1] + 1]
-              - table[last_a[:, 0] + 1, first_a[:, 1]] + table[first_a[:, 0], first_a[:, 1]])
+    (fx, fy), (lx, ly) = grid(la), grid(ha)
+    inside = table[lx + 1, ly + 1] - table[fx, ly + 1] - table[lx + 1, fy] + table[fx, fy]
     return inside > 0
 
 
-def _corner(cx, cy, first) -> np.ndarray:
-    """``(n,) int8``: 1 where cell ``cx`` is the box's first in x, plus 2 where ``cy`` is its first in y."""
-    return ((cx == first[:, 0]).astype(np.int8) + 2 * (cy == first[:, 1]).astype(np.int8)).astype(np.int8)
-
-
-def _records(first: np.ndarray, last: np.ndarray):
-    """Every (box, cell x, cell y) that boxes from cell ``first`` to ``last`` (inclusive) meet."""
-    across = last - first + 1
-    per_box = across[:, 0] * across[:, 1]
-    owner = np.repeat(np.arange(len(first)), per_box)
+def _records(first, last):
+    """Every (box, cell x, cell y) that boxes from cell ``first`` to ``last``
+    (inclusive; each two columns, x and y) meet, and whether the cell is the
+    box's first in x (1) plus whether it is its first in y (2)."""
+    across = last[0] - first[0] + 1
+    per_box = across * (last[1] - first[1] + 1)
+    owner = np.repeat(np.arange(len(across)), per_box)
     local = np.arange(int(per_box.sum())) - np.repeat(np.cumsum(per_box) - per_box, per_box)
-    return owner, first[owner, 0] + local % across[owner, 0], first[owner, 1] + local // across[owner, 0]
+    width = across[owner]
+    step_x, step_y = local % width, local // width
+    corner = (step_x == 0).astype(np.int8) + 2 * (step_y == 0).astype(np.int8)
+    return owner, first[0][owner] + step_x, first[1][owner] + step_y, corner.astype(np.int8)
