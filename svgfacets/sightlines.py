@@ -149,11 +149,12 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     keep = length > (frame.tolerance ** 2)
     # (every triangle but those that repeat a point: a facet's repeated corner, no edge at all)
     real = (vertex[0] != vertex[1]) & (vertex[1] != vertex[2]) & (vertex[2] != vertex[0])
-    every_vertex, every_closed = [v[real] for v in vertex], ~facets.two_sided[owner[real]]
+    every_vertex = _pick(real, *vertex)
+    every_closed = ~facets.two_sided[_pick(real, owner)[0]]
     # Everything below is worked on every triangle, the degenerate ones with
     # no normal (nothing facing, hiding nothing), and the triangles kept are
     # taken out once, at the end.
-    facet_normal = facets.normal[owner].T
+    facet_normal = _take(facets.normal.T, owner)
     cross *= np.where(keep, np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0), 0.0)
     normal = cross / np.where(keep, length, 1.0)
     towards = facets.normal @ view.eye > 1e-12
@@ -166,16 +167,19 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     count = int(every.max()) + 1 if len(every) else 0
     summed = np.stack([np.bincount(every, np.repeat(cross[axis], 3), minlength=count) for axis in range(3)])
     unit = summed / np.maximum(np.sqrt(_dot(summed, summed)), 1e-300)
+    ahead = _dot(normal, eye)
+    # (the facing of a corner's smoothed normal is its point's: one number
+    # gathered, not the normal's three)
+    unit_ahead = _dot(unit, eye)
     facing = []
     for corner in range(3):
-        smooth = unit[:, vertex[corner]]
-        shallow = _dot(smooth, normal) > np.cos(np.radians(CREASE))
-        facing.append(_dot(np.where(shallow, smooth, normal), eye))
+        at = vertex[corner]
+        shallow = _dot([unit[0][at], unit[1][at], unit[2][at]], normal) > np.cos(np.radians(CREASE))
+        facing.append(np.where(shallow, unit_ahead[at], ahead))
     # Screen corners (by view.project, as the segments are).
     screen = [view.project(c.T).T for c in tri]
     area = ((screen[1][0] - screen[0][0]) * (screen[2][1] - screen[0][1])
             - (screen[1][1] - screen[0][1]) * (screen[2][0] - screen[0][0]))
-    ahead = _dot(normal, eye)
     covers = front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
     if margin is not None:
         keep &= ~_deep_back(tri, vertex, screen, facing, front, closed, covers, margin, every_vertex, every_closed)
@@ -187,16 +191,16 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     single[whole] = single[whole + 1] = False
     parts = []
     if len(whole):
-        quad = [tri[0][:, whole], tri[1][:, whole], tri[2][:, whole], tri[2][:, whole + 1]]
-        parts.append(_polygons(quad, [screen[0][:, whole], screen[1][:, whole], screen[2][:, whole],
-                                      screen[2][:, whole + 1]], normal[:, whole], None,
+        quad = [_take(tri[0], whole), _take(tri[1], whole), _take(tri[2], whole), _take(tri[2], whole + 1)]
+        parts.append(_polygons(quad, [_take(screen[0], whole), _take(screen[1], whole), _take(screen[2], whole),
+                                      _take(screen[2], whole + 1)], _take(normal, whole), None,
                                np.where(facing[0][whole] > 0, 1.0, -1.0), view, k,
                                extra=np.sqrt(_dot(quad[2] - quad[0], quad[2] - quad[0]))))
         parts[-1].update(front=front[whole], closed=closed[whole], covers=covers[whole], ahead=ahead[whole],
                          turns=facing[0][whole] < 0, first=np.arange(len(whole)), many=np.ones(len(whole), np.int64))
     if single.any() or not parts:
         pick = np.flatnonzero(single)
-        part = _polygons([c[:, pick] for c in tri], [c[:, pick] for c in screen], normal[:, pick],
+        part = _polygons([_take(c, pick) for c in tri], [_take(c, pick) for c in screen], _take(normal, pick),
                          [f[pick] for f in facing], None, view, max(k, 3) if parts else 3)
         owned = owner[pick]
         first = np.flatnonzero(np.r_[True, owned[1:] != owned[:-1]]) if len(owned) else np.zeros(0, np.int64)
@@ -229,8 +233,8 @@ def _whole_quads(k, tri, owner, keep, normal, facing, tolerance) -> np.ndarray:
         return np.zeros(0, np.int64)
     first = np.flatnonzero((owner[1:] == owner[:-1]) & keep[1:] & keep[:-1])
     second = first + 1
-    corners = [tri[0][:, first], tri[1][:, first], tri[2][:, first], tri[2][:, second]]
-    n = normal[:, first]
+    corners = [_take(tri[0], first), _take(tri[1], first), _take(tri[2], first), _take(tri[2], second)]
+    n = _take(normal, first)
     ok = np.abs(_dot(n, corners[3] - corners[0])) <= tolerance
     for j in range(4):
         turn = _cross(corners[(j + 1) % 4] - corners[j], corners[(j + 2) % 4] - corners[(j + 1) % 4])
@@ -282,7 +286,7 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
         edges[j, 0], edges[j, 1] = -orient * sedge[j][1], orient * sedge[j][0]
         edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
     edges[count:, 2] = -1.0                                                   # always met
-    depth = [view.depth(c.T) for c in corners]
+    depth = [view.depth(np.ascontiguousarray(c.T)) for c in corners]      # (the matrix product's rounding is the layout's)
     return dict(forms=forms, edges=edges, reach=reach,
                 depth=np.stack([np.minimum.reduce(depth), np.maximum.reduce(depth)]),
                 box=np.stack([pick.reduce([c[axis] for c in screen]) for pick in (np.minimum, np.maximum)
@@ -331,21 +335,21 @@ def _deep_back(tri, vertex, screen, facing, front, closed, covers, margin, every
     candidate = ~front & closed
     for f in facing:
         candidate &= f < 0
-    if not candidate.any() or not _closed_surfaces([v[every_closed] for v in every_vertex]):
+    if not candidate.any() or not _closed_surfaces(_pick(every_closed, *every_vertex)):
         return np.zeros(count, dtype=bool)
     points = int(max(v.max() for v in every_vertex)) + 1
     met = np.bincount(np.concatenate(every_vertex), minlength=points)
-    hiding = np.bincount(np.concatenate([v[covers] for v in vertex]), minlength=points)
+    hiding = np.bincount(np.concatenate(_pick(covers, *vertex)), minlength=points)
     mixed = (hiding > 0) & (hiding < met)
     ends, other = [], []
     for j in range(3):
         k = (j + 1) % 3
         pick = covers & (mixed[vertex[j]] | mixed[vertex[k]])
-        ends.append(np.stack([screen[j][0][pick], screen[j][1][pick]], axis=1))
-        other.append(np.stack([screen[k][0][pick], screen[k][1][pick]], axis=1))
+        ends.append(np.stack(_pick(pick, screen[j][0], screen[j][1]), axis=1))
+        other.append(np.stack(_pick(pick, screen[k][0], screen[k][1]), axis=1))
     p, q = np.concatenate(ends), np.concatenate(other)
     which = np.flatnonzero(candidate)
-    corners = [c[:, which] for c in tri]
+    corners = [_take(c, which) for c in tri]
     side = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]]
     grow = margin * _spread(side, [np.sqrt(_dot(e, e)) for e in side])
     low = np.stack([np.minimum(np.minimum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
@@ -378,6 +382,20 @@ def _closed_surfaces(vertex) -> bool:
             a, b = vertex[j], vertex[(j + 1) % 3]
             total += (h[a] * g[b]).sum(dtype=np.uint64) - (h[b] * g[a]).sum(dtype=np.uint64)
     return bool(total == 0)
+
+
+def _pick(mask, *arrays) -> list:
+    """Each of ``arrays`` where ``mask`` holds (the mask read once; numpy's
+    boolean index is several times slower than ``take`` on a mask with no
+    pattern)."""
+    index = np.flatnonzero(mask)
+    return [np.take(a, index, axis=-1) for a in arrays]
+
+
+def _take(rows, index):
+    """``rows[:, index]`` for ``(d, m)`` rows (numpy's fancy index along the
+    second axis is several times slower than ``take``)."""
+    return np.take(rows, index, axis=1)
 
 
 def _dot(a, b):
@@ -465,15 +483,16 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     first, many = found.cells
     many = many[cell]
     alone = many == 1                    # a facet of one occluder: its box is the facet's, met
-    seg_alone, tri_alone = seg[alone], first[cell[alone]]
-    seg, cell, many = seg[~alone], cell[~alone], many[~alone]
+    seg_alone, cell_alone = _pick(alone, seg, cell)
+    tri_alone = first[cell_alone]
+    seg, cell, many = _pick(~alone, seg, cell, many)
     seg = np.repeat(seg, many)
     tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
     meet = np.ones(len(seg), dtype=bool)
     for axis in range(2):
         meet &= (np.take(found.box[axis], tri) <= np.take(high[:, axis], seg))
         meet &= (np.take(low[:, axis], seg) <= np.take(found.box[2 + axis], tri))
-    seg, tri = np.concatenate([seg_alone, seg[meet]]), np.concatenate([tri_alone, tri[meet]])
+    seg, tri = (np.concatenate(pair) for pair in zip((seg_alone, tri_alone), _pick(meet, seg, tri)))
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.
     rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
@@ -482,7 +501,7 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     hides = found.covers[tri]
     # Covered only: the far covers, first. A segment they cover from end to
     # end is hidden whatever else is found: its other pairs are dropped.
-    far = _chunked(rows, near, smooth, seg[covers], tri[covers], found, tolerance, (True, False, False))
+    far = _chunked(rows, near, smooth, *_pick(covers, seg, tri), found, tolerance, (True, False, False))
     full = _covered_whole(count, far)
     far = _keep_events(far, ~full[far[0]])
     open_ = ~full[seg]
@@ -492,7 +511,8 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     # the plane); the rest only where it is not empty.
     ask = (close & hides) | nearby
     covered = np.zeros(len(seg), dtype=bool)
-    covered[ask] = _covered(rows, seg[ask], tri[ask], found, tolerance)
+    asked = np.flatnonzero(ask)
+    covered[asked] = _covered(rows, np.take(seg, asked), np.take(tri, asked), found, tolerance)
     every_part = close & hides & covered
     nearby = nearby & covered
     # On only: a back face (or one hiding nothing), or a front one whose cover
@@ -505,7 +525,7 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     on_only |= close & hides & ~covered & needs[seg]
     events = [far]
     for pick, parts in ((every_part, (True, True, True)), (on_only, (False, False, True)), (nearby, (True, True, False))):
-        events.append(_chunked(rows, near, smooth, seg[pick], tri[pick], found, tolerance, parts))
+        events.append(_chunked(rows, near, smooth, *_pick(pick, seg, tri), found, tolerance, parts))
     if found.ground is not None:
         events.append(_ground_events(segments, screen, near, found.ground, view))
     # Only segments with events are swept; the others are one run each:
@@ -533,7 +553,7 @@ def _join(events):
 
 
 def _keep_events(events, mask):
-    return tuple(e[mask] for e in events)
+    return tuple(_pick(mask, *events))
 
 
 def _covered_whole(count, events) -> np.ndarray:
@@ -543,7 +563,7 @@ def _covered_whole(count, events) -> np.ndarray:
     segment). Starts carry odd codes, ends even ones, each in the order of
     the other (:func:`_events`, chunk after chunk)."""
     start = events[2] % 2 == 1
-    seg, lo, hi = events[0][start], events[1][start], events[1][~start]
+    (seg, lo), hi = _pick(start, events[0], events[1]), _pick(~start, events[1])[0]
     half = len(seg)
     full = np.zeros(count, dtype=bool)
     if half == 0:
@@ -578,7 +598,7 @@ def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
     covers = ~close & found.covers[tri]
     nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], distance) * spread)
     useful = close | covers
-    return seg[useful], tri[useful], close[useful], nearby[useful], (covers & ~nearby)[useful]
+    return _pick(useful, seg, tri, close, nearby, covers & ~nearby)
 
 
 def _interval(alpha, beta):

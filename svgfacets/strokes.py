@@ -156,11 +156,11 @@ def _stroke_segments(strokes, view):
     a, b = points[first], points[first + 1]
     world = np.array([s.world for s in strokes])[stroke]
     kept = np.ones(len(first), dtype=bool)
-    if world.any():             # in front of a perspective camera's near plane, into view space
+    if world.any() and view.distance is not None:   # in front of a perspective camera's near plane, into view space
         a_world, b_world, kept_world = view.clip_segments(a[world], b[world])
         kept[world] = kept_world
         a[world & kept], b[world & kept] = view.warp(a_world), view.warp(b_world)
-    first, stroke, a, b = first[kept], stroke[kept], a[kept], b[kept]
+        first, stroke, a, b = first[kept], stroke[kept], a[kept], b[kept]
     for s in strokes:
         if s.world and s.arrow != "none":       # an end behind the near plane is cut off: no head at the cut
             s.heads = tuple(bool(v) for v in _in_front(view, s.points[[0, -1]]))
