@@ -244,24 +244,23 @@ CANDIDATE_CHUNK = 1 << 16
 def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray):
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
 
-    Boxes are ``(n, d)`` lows and highs, ``d >= 2``; a point is a box of no
-    size. Both sets list themselves in a grid of cells over the first two
+    Boxes are ``(d, n)`` rows of lows and highs (one contiguous row per
+    coordinate), ``d >= 2``; a point is a box of no size. Both sets list themselves in a grid of cells over the first two
     coordinates, the size of the second set's median box; a pair is kept in
     the first cell the two boxes share, so each comes once, and only if the
     boxes overlap in every coordinate. Returns index arrays, ``i`` in
     ascending order (``j`` in the order of the cells, the same every time).
 
-    Worked on columns (numpy is many times slower on an ``(n, 2)`` array's
-    axis than on a contiguous one); every candidate is first tested on its
+    Worked on rows (numpy is many times slower along an ``(n, 2)`` array's
+    short axis than on a contiguous row); every candidate is first tested on its
     first two coordinates rounded outwards to float32 and packed in pairs
     (one 8-byte gather per corner), then the few left exactly.
     """
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
-    if len(low_a) == 0 or len(low_b) == 0:
+    if low_a.shape[1] == 0 or low_b.shape[1] == 0:
         return empty
-    dims = low_a.shape[1]
-    la, ha, lb, hb = ([np.ascontiguousarray(v[:, axis], dtype=float) for axis in range(dims)]
-                      for v in (low_a, high_a, low_b, high_b))
+    dims = len(low_a)
+    la, ha, lb, hb = ([np.ascontiguousarray(row, dtype=float) for row in v] for v in (low_a, high_a, low_b, high_b))
     sides = np.maximum(np.maximum(hb[0] - lb[0], 0), np.maximum(hb[1] - lb[1], 0))
     origin = [np.minimum(la[axis].min(), lb[axis].min()) for axis in range(2)]
     span = float(max(max(np.maximum(ha[axis].max(), hb[axis].max()) - origin[axis] for axis in range(2)), 1e-300))
@@ -290,7 +289,7 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     per_box = (last_a[0] - first_a[0] + 1) * (last_a[1] - first_a[1] + 1)
     reach = np.cumsum(per_box)
     cuts = np.searchsorted(reach, np.arange(RECORD_CHUNK, int(reach[-1]), RECORD_CHUNK))
-    for start, stop in zip(np.r_[0, cuts], np.r_[cuts, len(low_a)]):
+    for start, stop in zip(np.r_[0, cuts], np.r_[cuts, len(la[0])]):
         if stop <= start:
             continue
         owner, cx, cy, corner = _records([f[start:stop] for f in first_a], [f[start:stop] for f in last_a])
@@ -354,18 +353,16 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     """``(n,) bool``: which boxes of the first set meet some box of the second (or
     lie within one cell of one: the answer may err towards meeting, never away).
 
-    Boxes are ``(n, 2)`` lows and highs. The second set's boxes are counted
+    Boxes are ``(2, n)`` rows of lows and highs. The second set's boxes are counted
     into a grid of cells half the first set's mean box (at most 512 x 512
     cells; a difference array and two cumulative sums), and each box of the
     first set reads the cells it spans in one look-up of the grid's
     summed-area table: no pairs are made.
     """
-    meets = np.zeros(len(low_a), dtype=bool)
-    if len(low_a) == 0 or len(low_b) == 0:
+    meets = np.zeros(low_a.shape[1], dtype=bool)
+    if low_a.shape[1] == 0 or low_b.shape[1] == 0:
         return meets
-    # Column by column (as box_pairs).
-    la, ha, lb, hb = ([np.ascontiguousarray(v[:, axis], dtype=float) for axis in range(2)]
-                      for v in (low_a, high_a, low_b, high_b))
+    la, ha, lb, hb = ([np.ascontiguousarray(row, dtype=float) for row in v] for v in (low_a, high_a, low_b, high_b))
     origin = [np.minimum(la[axis].min(), lb[axis].min()) for axis in range(2)]
     span = [max(float(np.maximum(ha[axis].max(), hb[axis].max()) - origin[axis]), 0.0) for axis in range(2)]
     typical = float(np.maximum(ha[0] - la[0], ha[1] - la[1]).mean())

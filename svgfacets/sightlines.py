@@ -113,7 +113,7 @@ class Occluders:
     spread: np.ndarray       # (T,) how far a point within d of the plane and the edges
                              # may lie from the triangle, per unit of d
     cells: tuple             # (C,) first triangle and triangle count of each facet kept
-    cell_box: tuple          # (C, 2) lowest and highest screen corner of each
+    cell_box: tuple          # (2, C) rows: lowest and highest screen corner of each
     ground: np.ndarray | None = None    # (k, 3) view-space corners
 
 
@@ -177,7 +177,7 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         shallow = _dot([unit[0][at], unit[1][at], unit[2][at]], normal) > np.cos(np.radians(CREASE))
         facing.append(np.where(shallow, unit_ahead[at], ahead))
     # Screen corners (by view.project, as the segments are).
-    screen = [view.project(c.T).T for c in tri]
+    screen = [np.ascontiguousarray(view.project(c.T).T) for c in tri]
     area = ((screen[1][0] - screen[0][0]) * (screen[2][1] - screen[0][1])
             - (screen[1][1] - screen[0][1]) * (screen[2][0] - screen[0][0]))
     covers = front & (np.abs(area) > 0) & (np.abs(ahead) > 1e-12)
@@ -217,8 +217,9 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         forms=joined["forms"], edges=joined["edges"], ahead=joined["ahead"], front=joined["front"],
         closed=joined["closed"], covers=joined["covers"], reach=joined["reach"], turns=joined["turns"],
         depth=joined["depth"], box=box, cells=(first, many),
-        cell_box=(np.minimum.reduceat(box[:2].T, first, axis=0), np.maximum.reduceat(box[2:].T, first, axis=0))
-        if len(first) else (box[:2].T, box[2:].T),
+        cell_box=(np.stack([np.minimum.reduceat(box[axis], first) for axis in range(2)]),
+                  np.stack([np.maximum.reduceat(box[2 + axis], first) for axis in range(2)]))
+        if len(first) else (box[:2], box[2:]),
         spread=joined["spread"],
         ground=getattr(frame, "ground", None))           # in view space, like the facets
 
@@ -344,18 +345,18 @@ def _deep_back(tri, vertex, screen, facing, front, closed, covers, margin, every
     ends, other = [], []
     for j in range(3):
         k = (j + 1) % 3
-        pick = covers & (mixed[vertex[j]] | mixed[vertex[k]])
-        ends.append(np.stack(_pick(pick, screen[j][0], screen[j][1]), axis=1))
-        other.append(np.stack(_pick(pick, screen[k][0], screen[k][1]), axis=1))
-    p, q = np.concatenate(ends), np.concatenate(other)
+        pick = np.flatnonzero(covers & (mixed[vertex[j]] | mixed[vertex[k]]))
+        ends.append(_take(screen[j], pick))
+        other.append(_take(screen[k], pick))
+    p, q = np.concatenate(ends, axis=1), np.concatenate(other, axis=1)
     which = np.flatnonzero(candidate)
     corners = [_take(c, which) for c in tri]
     side = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]]
     grow = margin * _spread(side, [np.sqrt(_dot(e, e)) for e in side])
-    low = np.stack([np.minimum(np.minimum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
-                    for axis in range(2)], axis=1) - grow[:, None]
-    high = np.stack([np.maximum(np.maximum(screen[0][axis], screen[1][axis]), screen[2][axis])[which]
-                     for axis in range(2)], axis=1) + grow[:, None]
+    low = np.stack([np.take(np.minimum(np.minimum(screen[0][axis], screen[1][axis]), screen[2][axis]), which) - grow
+                    for axis in range(2)])
+    high = np.stack([np.take(np.maximum(np.maximum(screen[0][axis], screen[1][axis]), screen[2][axis]), which) + grow
+                     for axis in range(2)])
     candidate[which[meets_any(low, high, np.minimum(p, q), np.maximum(p, q))]] = False
     return candidate
 
@@ -376,11 +377,11 @@ def _closed_surfaces(vertex) -> bool:
             x ^= x >> np.uint64(31)
             x *= np.uint64(0xBF58476D1CE4E5B9)
             hashes.append(x ^ (x >> np.uint64(29)))
-        h, g = hashes
+        h, g = ([np.take(x, v) for v in vertex] for x in hashes)       # each corner's, gathered once
         total = np.uint64(0)
         for j in range(3):
-            a, b = vertex[j], vertex[(j + 1) % 3]
-            total += (h[a] * g[b]).sum(dtype=np.uint64) - (h[b] * g[a]).sum(dtype=np.uint64)
+            k = (j + 1) % 3
+            total += (h[j] * g[k]).sum(dtype=np.uint64) - (h[k] * g[j]).sum(dtype=np.uint64)
     return bool(total == 0)
 
 
@@ -474,11 +475,11 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     smooth = np.broadcast_to(np.asarray(smooth, dtype=bool), (count,))
     near = snap / view.zoom                                         # scene units
     screen = view.project(segments)                                # (S, 2, 2)
-    low, high = np.minimum(screen[:, 0], screen[:, 1]), np.maximum(screen[:, 0], screen[:, 1])
-    widen = np.asarray(snap, dtype=float)[:, None] + 1e-9 * (1.0 + np.abs(screen).max())
+    widen = np.asarray(snap, dtype=float) + 1e-9 * (1.0 + np.abs(screen).max())
     # Pairs of a segment and a facet's box, then of the segment and each of
     # the facet's triangles whose own box it meets (half the boxes to sort).
-    low, high = low - widen, high + widen
+    low = np.stack([np.minimum(screen[:, 0, axis], screen[:, 1, axis]) - widen for axis in range(2)])
+    high = np.stack([np.maximum(screen[:, 0, axis], screen[:, 1, axis]) + widen for axis in range(2)])
     seg, cell = box_pairs(low, high, *found.cell_box)
     first, many = found.cells
     many = many[cell]
@@ -490,8 +491,8 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
     meet = np.ones(len(seg), dtype=bool)
     for axis in range(2):
-        meet &= (np.take(found.box[axis], tri) <= np.take(high[:, axis], seg))
-        meet &= (np.take(low[:, axis], seg) <= np.take(found.box[2 + axis], tri))
+        meet &= (np.take(found.box[axis], tri) <= np.take(high[axis], seg))
+        meet &= (np.take(low[axis], seg) <= np.take(found.box[2 + axis], tri))
     seg, tri = (np.concatenate(pair) for pair in zip((seg_alone, tri_alone), _pick(meet, seg, tri)))
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.

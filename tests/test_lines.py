@@ -311,7 +311,7 @@ def test_box_pairs_are_the_overlapping_boxes():
             high_a = low_a + rng.random((na, dims)) ** 4 * 6 * (rng.random((na, 1)) > 0.2)     # some points
             low_b = np.round(rng.random((nb, dims)) * 10, 1)
             high_b = low_b + np.round(rng.random((nb, dims)) ** 2 * 4, 1)
-            i, j = box_pairs(low_a, high_a, low_b, high_b)
+            i, j = box_pairs(low_a.T, high_a.T, low_b.T, high_b.T)
             expected = {(a, b) for a in range(na) for b in range(nb)
                         if np.all(low_a[a] <= high_b[b]) and np.all(low_b[b] <= high_a[a])}
             assert len(i) == len(expected) and set(zip(i.tolist(), j.tolist())) == expected

@@ -114,7 +114,7 @@ def test_meets_any_finds_every_meeting_box_and_errs_by_at_most_a_cell():
     high_a = low_a + rng.uniform(0, 6, (500, 2))
     low_b = rng.uniform(0, 100, (60, 2))
     high_b = low_b + rng.uniform(0, 3, (60, 2))
-    got = meets_any(low_a, high_a, low_b, high_b)
+    got = meets_any(low_a.T, high_a.T, low_b.T, high_b.T)
 
     def meeting(grow):
         return np.any((low_a[:, None] - grow <= high_b[None]).all(-1) & (low_b[None] <= high_a[:, None] + grow).all(-1), axis=1)
