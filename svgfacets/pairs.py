@@ -241,7 +241,7 @@ RECORD_CHUNK = 2_000_000
 CANDIDATE_CHUNK = 1 << 16
 
 
-def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray):
+def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray, exact: bool = True):
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
 
     Boxes are ``(d, n)`` rows of lows and highs (one contiguous row per
@@ -252,9 +252,14 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     ascending order (``j`` in the order of the cells, the same every time).
 
     Worked on rows (numpy is many times slower along an ``(n, 2)`` array's
-    short axis than on a contiguous row); every candidate is first tested on its
-    first two coordinates rounded outwards to float32 and packed in pairs
-    (one 8-byte gather per corner), then the few left exactly.
+    short axis than on a contiguous row). Every candidate is first tested on
+    the two boxes cut to their cell, in 16-bit fractions of it rounded
+    outwards, all four packed in 8 bytes (:func:`_lanes`: one gather per
+    candidate, one comparison): boxes that overlap meet in the first cell
+    they share, where their overlap begins. The few left are tested exactly,
+    unless ``exact`` is False: pairs whose boxes miss each other by less than
+    a step may then come too (for a caller that tests them exactly anyway),
+    and only the first two coordinates are tested.
     """
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if low_a.shape[1] == 0 or low_b.shape[1] == 0:
@@ -278,13 +283,13 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     # (a radix sort for small grids; each cell's run of records found by
     # one lookup in a table of cells where that table is not much larger)
     order = np.argsort(key_b.astype(np.uint16) if cells <= 2 ** 16 else key_b, kind="stable")
-    key_b, owner_b, corner_b = key_b[order], owner_b[order], corner_b[order]
+    key_b, owner_b, corner_b, cx_b, cy_b = (np.take(v, order) for v in (key_b, owner_b, corner_b, cx_b, cy_b))
     table = None
     if cells <= 4 * len(key_b) + 1_000_000:
         sizes = np.bincount(key_b, minlength=cells)
         table = (np.cumsum(sizes) - sizes, sizes)
-    packed_a, packed_b = _packed(la, ha), _packed(lb, hb)
-    packed_b = [p[owner_b] for p in packed_b]
+    lanes_b = _lanes([np.take(v, owner_b) for v in hb[:2]], [np.take(v, owner_b) for v in lb[:2]], cx_b, cy_b,
+                     origin, cell, low_first=False)
     found_a, found_b = [], []
     per_box = (last_a[0] - first_a[0] + 1) * (last_a[1] - first_a[1] + 1)
     reach = np.cumsum(per_box)
@@ -305,7 +310,8 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
         # record's own values are repeated over its run, not gathered; the
         # few candidates kept are found once, not masked array by array;
         # worked a cache-sized run of records at a time.)
-        low_r, high_r = (np.take(p, owner) for p in packed_a)
+        lanes_a = _lanes([np.take(v, owner) for v in la[:2]], [np.take(v, owner) for v in ha[:2]], cx, cy,
+                         origin, cell, low_first=True)
         total = np.cumsum(count)
         steps = np.searchsorted(total, np.arange(CANDIDATE_CHUNK, int(total[-1]), CANDIDATE_CHUNK), "right")
         for first, last in zip(np.r_[0, steps], np.r_[steps, len(key)]):
@@ -314,39 +320,49 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
             run = count[first:last]
             at = np.arange(int(run.sum())) - np.repeat(np.cumsum(run) - run - begin[first:last], run)
             keep = (np.repeat(corner[first:last], run) | np.take(corner_b, at)) == 3
-            keep &= _meet_packed(np.repeat(low_r[first:last], run), np.repeat(high_r[first:last], run),
-                                 np.take(packed_b[0], at), np.take(packed_b[1], at))
+            keep &= _below(np.repeat(lanes_a[first:last], run), np.take(lanes_b, at))
             hit = np.flatnonzero(keep)
             i, j = np.take(np.repeat(owner[first:last], run), hit), np.take(owner_b, np.take(at, hit))
-            meet = np.ones(len(i), dtype=bool)
-            for axis in range(dims):
-                meet &= (la[axis][i] <= hb[axis][j]) & (lb[axis][j] <= ha[axis][i])
-            found_a.append(i[meet])
-            found_b.append(j[meet])
+            if exact:
+                meet = np.ones(len(i), dtype=bool)
+                for axis in range(dims):
+                    meet &= (la[axis][i] <= hb[axis][j]) & (lb[axis][j] <= ha[axis][i])
+                i, j = _pick_both(meet, i, j)
+            found_a.append(i)
+            found_b.append(j)
     return (np.concatenate(found_a), np.concatenate(found_b)) if found_a else empty
 
 
-def _packed(low, high):
-    """Each box's first two coordinates as float32, lows rounded down and highs
-    up (moved out by more than half a float32 step, then rounded to the
-    nearest: a test on them errs only towards meeting), the two of a corner
-    packed in one uint64 each."""
-    out = []
-    for columns, sign in ((low, -1.0), (high, 1.0)):
-        pair = np.empty((len(columns[0]), 2), dtype=np.float32)
-        for axis in range(2):
-            moved = columns[axis] + sign * (np.abs(columns[axis]) * 2.0 ** -22 + 1e-30)
-            moved = np.minimum(moved, 3e38) if sign < 0 else np.maximum(moved, -3e38)
-            moved[np.abs(moved) > 3e38] = sign * np.inf             # (beyond float32, outwards)
-            pair[:, axis] = moved
-        out.append(pair.view(np.uint64).ravel())
-    return out
+def _pick_both(mask, i, j):
+    index = np.flatnonzero(mask)
+    return np.take(i, index), np.take(j, index)
 
 
-def _meet_packed(low_a, high_a, low_b, high_b) -> np.ndarray:
-    """``(m,) bool``: which pairs of packed boxes (:func:`_packed`) overlap in both coordinates."""
-    both = (low_a.view(np.float32) <= high_b.view(np.float32)) & (low_b.view(np.float32) <= high_a.view(np.float32))
-    return both.view(np.uint16) == 0x0101
+#: Steps of a cell in the 16-bit candidate test of :func:`box_pairs`.
+_STEPS = 32000
+
+
+def _lanes(first, second, cx, cy, origin, cell, low_first) -> np.ndarray:
+    """``(n,) uint64``: each record's box cut to its cell (``cx, cy``), in steps
+    of ``cell / _STEPS`` from the cell's corner (rounded outwards by half a
+    step: the test errs only towards meeting), as four int16: ``first`` x and
+    y, then ``-second`` x and y. The first set's records carry their lows
+    first, the second's their highs, so that two boxes' parts overlap where
+    every lane of one is at most the other's (:func:`_below`)."""
+    lanes = np.empty((len(cx), 4), dtype=np.int16)
+    for axis, at in enumerate((cx, cy)):
+        for lane, (values, sign) in enumerate(((first[axis], -1.0), (second[axis], 1.0))):
+            if not low_first:
+                sign = -sign
+            steps = ((values - origin[axis]) / cell - at) * _STEPS + 0.5 * sign
+            steps = np.floor(steps) if sign < 0 else np.ceil(steps)
+            lanes[:, axis + 2 * lane] = np.clip(steps, 0, _STEPS) * (1 if lane == 0 else -1)
+    return lanes.view(np.uint64).ravel()
+
+
+def _below(a, b) -> np.ndarray:
+    """``(m,) bool``: whether every int16 lane of ``a`` is at most ``b``'s (:func:`_lanes`)."""
+    return (a.view(np.int16) <= b.view(np.int16)).view(np.uint32) == 0x01010101
 
 
 def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray) -> np.ndarray:
@@ -394,6 +410,7 @@ def _records(first, last):
     owner = np.repeat(np.arange(len(across)), per_box)
     local = np.arange(int(per_box.sum())) - np.repeat(np.cumsum(per_box) - per_box, per_box)
     width = across[owner]
-    step_x, step_y = local % width, local // width
+    step_y = (local / width).astype(np.int64)          # (exact: a float quotient of ints < 2**31 truncates right)
+    step_x = local - step_y * width
     corner = (step_x == 0).astype(np.int8) + 2 * (step_y == 0).astype(np.int8)
     return owner, first[0][owner] + step_x, first[1][owner] + step_y, corner.astype(np.int8)

@@ -52,6 +52,7 @@ against the full rule (``tests/test_sightlines_culling.py``):
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -237,9 +238,9 @@ def _whole_quads(k, tri, owner, keep, normal, facing, tolerance) -> np.ndarray:
     corners = [_take(tri[0], first), _take(tri[1], first), _take(tri[2], first), _take(tri[2], second)]
     n = _take(normal, first)
     ok = np.abs(_dot(n, corners[3] - corners[0])) <= tolerance
+    side = [corners[(j + 1) % 4] - corners[j] for j in range(4)]
     for j in range(4):
-        turn = _cross(corners[(j + 1) % 4] - corners[j], corners[(j + 2) % 4] - corners[(j + 1) % 4])
-        ok &= _dot(turn, n) > 0
+        ok &= _dot(_cross(side[j], side[(j + 1) % 4]), n) > 0
     values = [facing[0][first], facing[1][first], facing[2][first], facing[2][second]]
     ahead = np.minimum.reduce(values) > 0
     away = np.maximum.reduce(values) < 0
@@ -258,18 +259,25 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
     m = corners[0].shape[1]
     side = [corners[(j + 1) % count] - corners[j] for j in range(count)]   # edge j: corner j to j + 1
     lengths = [np.sqrt(_dot(e, e)) for e in side]
-    reach = np.maximum.reduce(lengths + ([extra] if extra is not None else []))
+    reach = functools.reduce(np.maximum, lengths + ([extra] if extra is not None else []))
+    # Written row by row into the forms (one pass each, no stacked temporaries).
+    forms = np.empty((edges_out + 2, 4, m))
+    forms[0, :3] = normal
+    forms[0, 3] = _dot(normal, corners[0])
     inward, offsets = [], []
     for j, e in enumerate(side):
-        v = _cross(normal, e)
-        inward.append(v / np.maximum(np.sqrt(_dot(v, v)), 1e-300))
-        offsets.append(_dot(inward[j], corners[j]))
-    forms = np.zeros((edges_out + 2, 4, m))
-    forms[0, :3], forms[0, 3] = normal, _dot(normal, corners[0])
-    for j in range(count):
-        forms[1 + j, :3], forms[1 + j, 3] = inward[j], offsets[j]
+        row = forms[1 + j]
+        row[0] = normal[1] * e[2] - normal[2] * e[1]
+        row[1] = normal[2] * e[0] - normal[0] * e[2]
+        row[2] = normal[0] * e[1] - normal[1] * e[0]
+        row[:3] /= np.maximum(np.sqrt(_dot(row, row)), 1e-300)
+        row[3] = _dot(row, corners[j])
+        inward.append(row[:3])
+        offsets.append(row[3])
+    forms[1 + count:1 + edges_out, :3] = 0.0
     forms[1 + count:1 + edges_out, 3] = -1.0                                  # always met
     last = edges_out + 1
+    forms[last] = 0.0
     if facing is not None:
         for j in range(3):
             height = _dot(inward[j], corners[(j + 2) % 3] - corners[j])
@@ -278,19 +286,21 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
             forms[last, 3] += weight * offsets[j]
     else:
         forms[last, 3] = -sign
-    sedge = [screen[(j + 1) % count] - screen[j] for j in range(count)]
     area = sum(screen[j][0] * screen[(j + 1) % count][1] - screen[(j + 1) % count][0] * screen[j][1]
                for j in range(count))
     orient = np.sign(area)
-    edges = np.zeros((edges_out, 3, m))
+    edges = np.empty((edges_out, 3, m))
     for j in range(count):
-        edges[j, 0], edges[j, 1] = -orient * sedge[j][1], orient * sedge[j][0]
+        following = screen[(j + 1) % count]
+        np.multiply(-orient, following[1] - screen[j][1], out=edges[j, 0])
+        np.multiply(orient, following[0] - screen[j][0], out=edges[j, 1])
         edges[j, 2] = edges[j, 0] * screen[j][0] + edges[j, 1] * screen[j][1]
+    edges[count:, :2] = 0.0
     edges[count:, 2] = -1.0                                                   # always met
     depth = [view.depth(np.ascontiguousarray(c.T)) for c in corners]      # (the matrix product's rounding is the layout's)
     return dict(forms=forms, edges=edges, reach=reach,
-                depth=np.stack([np.minimum.reduce(depth), np.maximum.reduce(depth)]),
-                box=np.stack([pick.reduce([c[axis] for c in screen]) for pick in (np.minimum, np.maximum)
+                depth=np.stack([functools.reduce(np.minimum, depth), functools.reduce(np.maximum, depth)]),
+                box=np.stack([functools.reduce(pick, [c[axis] for c in screen]) for pick in (np.minimum, np.maximum)
                               for axis in range(2)]),
                 spread=_spread(side, lengths))
 
@@ -480,7 +490,7 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     # the facet's triangles whose own box it meets (half the boxes to sort).
     low = np.stack([np.minimum(screen[:, 0, axis], screen[:, 1, axis]) - widen for axis in range(2)])
     high = np.stack([np.maximum(screen[:, 0, axis], screen[:, 1, axis]) + widen for axis in range(2)])
-    seg, cell = box_pairs(low, high, *found.cell_box)
+    seg, cell = box_pairs(low, high, *found.cell_box, exact=False)     # (each pair is cut exactly)
     first, many = found.cells
     many = many[cell]
     alone = many == 1                    # a facet of one occluder: its box is the facet's, met
@@ -587,16 +597,20 @@ def _settle(segments, near, smooth, found: Occluders, seg, tri, view):
 
     A segment can be on a triangle only where their depth ranges lie within
     ``near`` times the triangle's ``spread``, and nearby within its reach
-    times that; beyond, a front triangle can only cover it, and a back one
-    adds nothing.
+    times that; beyond, a front triangle can only cover it, and only if its
+    nearest corner is nearer than the segment's farthest end (elsewhere its
+    plane lies behind the segment wherever it is inside the triangle); a back
+    one adds nothing.
     """
     depth = view.depth(segments)
-    gap = np.maximum(np.maximum(np.take(found.depth[0], tri) - np.take(np.maximum(depth[:, 0], depth[:, 1]), seg),
+    seg_far = np.take(np.maximum(depth[:, 0], depth[:, 1]), seg)
+    tri_near = np.take(found.depth[0], tri)
+    gap = np.maximum(np.maximum(tri_near - seg_far,
                                 np.take(np.minimum(depth[:, 0], depth[:, 1]), seg) - np.take(found.depth[1], tri)), 0.0)
     spread = found.spread[tri]
     distance = near[seg]
     close = gap <= distance * spread
-    covers = ~close & found.covers[tri]
+    covers = ~close & found.covers[tri] & (tri_near < seg_far)
     nearby = covers & smooth[seg] & found.closed[tri] & (gap <= np.maximum(found.reach[tri], distance) * spread)
     useful = close | covers
     return _pick(useful, seg, tri, close, nearby, covers & ~nearby)

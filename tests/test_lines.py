@@ -316,6 +316,16 @@ def test_box_pairs_are_the_overlapping_boxes():
                         if np.all(low_a[a] <= high_b[b]) and np.all(low_b[b] <= high_a[a])}
             assert len(i) == len(expected) and set(zip(i.tolist(), j.tolist())) == expected
             assert np.all(np.diff(i) >= 0)
+            # Not exact: every overlapping pair once, and others only within a
+            # step (a 32,000th of a cell, no more than the largest box) in x and
+            # y (the third coordinate is not tested).
+            i, j = box_pairs(low_a.T, high_a.T, low_b.T, high_b.T, exact=False)
+            loose = set(zip(i.tolist(), j.tolist()))
+            step = float((high_b[:, :2] - low_b[:, :2]).max()) / 16_000
+            assert len(loose) == len(i) and expected <= loose
+            for a, b in loose - expected:
+                miss = np.maximum(low_a[a, :2] - high_b[b, :2], low_b[b, :2] - high_a[a, :2])
+                assert miss.max() <= step
 
 
 def test_point_classes_are_exact_equality():
