@@ -420,32 +420,38 @@ def _cross(a, b):
 
 
 def _point_classes(points: np.ndarray) -> np.ndarray:
-    """``(n,) int``: equal labels for equal points (exact coordinates), by one sort of a hash
-    of their bits; as :func:`same_points` (other numbers), which it falls back
-    on when two different points share a hash."""
-    if len(points) == 0:
+    """``(n,) int``: equal labels for equal points (exact coordinates), and
+    different ones for different points, from 0 to the number of distinct
+    points (in no particular order: what reads them only groups by them).
+
+    A hash of each point's bits picks a slot in a table of at least ``4 n``;
+    each slot holds one of its points (one write each), and a point equal
+    to its slot's takes that point's index. The few others, whose slot holds
+    a different point, are labelled by :func:`same_points`, after ``n``; the
+    labels are then numbered in order. No sort of every point.
+    """
+    n = len(points)
+    if n == 0:
         return np.zeros(0, np.int64)
     bits = np.ascontiguousarray(points + 0.0).view(np.uint64)       # (+ 0.0: -0.0 is 0.0)
     columns = [np.ascontiguousarray(bits[:, axis]) for axis in range(3)]
     # A hash (wrapping arithmetic): each coordinate's high bits (the sign)
     # folded down before it is mixed in, or (-x, -y) would meet (x, y).
-    key = np.zeros(len(points), np.uint64)
+    key = np.zeros(n, np.uint64)
     for column in columns:
         key = key * np.uint64(0x9E3779B97F4A7C15) + (column ^ (column >> np.uint64(29)))
-    # Sorted with each point's index in the low bits: one sort of values, no
-    # argsort (the hash keeps its high bits).
-    shift = np.uint64(max(int(len(points) - 1).bit_length(), 1))
-    packed = np.sort((key >> shift << shift) | np.arange(len(points), dtype=np.uint64))
-    order = (packed & ((np.uint64(1) << shift) - np.uint64(1))).astype(np.int64)
-    key = packed >> shift
-    new = np.r_[True, key[1:] != key[:-1]]
-    for column in columns:
-        ordered = column[order]
-        if np.any(~new[1:] & (ordered[1:] != ordered[:-1])):
-            return same_points(points)
-    label = np.empty(len(points), np.int64)
-    label[order] = np.cumsum(new) - 1
-    return label
+    size = max(int(4 * n - 1).bit_length(), 4)
+    slot = (key >> np.uint64(64 - size)).astype(np.intp)
+    table = np.empty(1 << size, np.int64)
+    table[slot] = np.arange(n)               # (where slots repeat, any one of their points)
+    label = np.take(table, slot)
+    other = np.flatnonzero(np.any([np.take(column, label) != column for column in columns], axis=0))
+    if len(other):
+        label[other] = n + same_points(np.take(points, other, axis=0))
+    # Dense labels, 0 to the count of distinct points (arrays indexed by them stay small).
+    used = np.zeros(2 * n, dtype=bool)
+    used[label] = True
+    return np.take(np.cumsum(used) - 1, label)
 
 
 def same_points(points: np.ndarray) -> np.ndarray:
