@@ -672,8 +672,9 @@ def _pair_events(ends, near, curved, seg, found: Occluders, tri, tolerance, cove
     """
     a, u, start, step = ends[0:3], ends[3:6], ends[6:8], ends[8:10]
     sides = found.edges.shape[0]
-    rows = [0] + (list(range(1, sides + 1)) if nearby or on else []) + ([sides + 1] if on else [])
-    forms = np.take(found.forms[rows], tri, axis=2)
+    # The plane, then the edges, then the facing: the first rows needed (a view, then one gather).
+    rows = 1 + (sides if nearby or on else 0) + (1 if on else 0)
+    forms = np.take(found.forms[:rows], tri, axis=2)
     value_a, value_u = _values(forms, a), _values(forms, u, offsets=False)
     plane_a, plane_u = value_a[0], value_u[0]
     smooth = found.closed[tri] & curved
