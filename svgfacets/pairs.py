@@ -271,8 +271,9 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     span = float(max(max(np.maximum(ha[axis].max(), hb[axis].max()) - origin[axis] for axis in range(2)), 1e-300))
     middle = (len(sides) - 1) // 2                     # (a median, by one partition)
     cell = max(float(np.partition(sides, middle)[middle]), span / 4096, 1e-300)
-    first_a, last_a = ([np.floor((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (la, ha))
-    first_b, last_b = ([np.floor((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (lb, hb))
+    # (cells by truncation: every coordinate lies at or beyond the origin)
+    first_a, last_a = ([((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (la, ha))
+    first_b, last_b = ([((v[axis] - origin[axis]) / cell).astype(np.int64) for axis in range(2)] for v in (lb, hb))
     rows = int(max(last_a[1].max(), last_b[1].max())) + 1
     # Per record of the second set: whether its cell is the box's first in x
     # (1) and in y (2); records, and the boxes' bounds, in key order:
@@ -385,8 +386,8 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     cell = max(typical / 2.0, max(span) / 511.0, 1e-300)
     shape = [int(np.floor(span[axis] / cell)) + 2 for axis in range(2)]
 
-    def grid(columns):
-        return [np.clip(np.floor((columns[axis] - origin[axis]) / cell).astype(np.int64), 0, shape[axis] - 2)
+    def grid(columns):              # (by truncation: every coordinate lies at or beyond the origin)
+        return [np.clip(((columns[axis] - origin[axis]) / cell).astype(np.int64), 0, shape[axis] - 2)
                 for axis in range(2)]
 
     (fx, fy), (lx, ly) = grid(lb), grid(hb)
@@ -397,7 +398,10 @@ def meets_any(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     table = np.zeros((shape[0] + 1, shape[1] + 1), dtype=np.int32)
     table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
     (fx, fy), (lx, ly) = grid(la), grid(ha)
-    inside = table[lx + 1, ly + 1] - table[fx, ly + 1] - table[lx + 1, fy] + table[fx, fy]
+    flat, width = table.ravel(), shape[1] + 1
+    fx, lx = fx * width, (lx + 1) * width
+    ly = ly + 1
+    inside = np.take(flat, lx + ly) - np.take(flat, fx + ly) - np.take(flat, lx + fy) + np.take(flat, fx + fy)
     return inside > 0
 
 
