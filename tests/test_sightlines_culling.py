@@ -1,4 +1,5 @@
-"""Back faces left out of line occlusion change nothing, and the box test behind it.
+"""Back faces left out of line occlusion change nothing, and the box test behind it;
+front facets wholly behind a segment, left out when pairs are settled, cover none of it.
 
 :func:`svgfacets.sightlines.occluders` given the segments' largest ``snap``
 leaves out the back faces of closed shapes that lie inside the outline. The
@@ -170,3 +171,24 @@ def _open_hemisphere(sphere):
     keep = corners[:, :, 2].mean(axis=1) > -0.2            # an open bowl, two-sided
     vertices = corners[keep].reshape(-1, 3)
     return vertices, np.arange(len(vertices)).reshape(-1, corners.shape[1])
+
+
+def test_a_front_facet_wholly_behind_a_segment_covers_none_of_it():
+    """The premise of a shortcut in settling pairs: where a front facet's nearest corner
+    is no nearer than a segment's farthest end, its full cover test (screen edges and
+    plane) finds nothing, on every such candidate pair around a torus and a box."""
+    frame = frame_of(svgfacets.torus(steps=[32, 16]), svgfacets.box(size=(0.8, 0.8, 0.8), center=(1.0, 0.0, 0.3)),
+                     alpha=25, azimuth=35)
+    found = sightlines.occluders(frame)
+    segments = np.concatenate([knot_segments(400), random_segments(400, 12)])
+    depth = frame.view.depth(segments)
+    seg, tri = np.nonzero(np.ones((len(segments), len(found.ahead)), dtype=bool))       # every pair
+    screen = frame.view.project(segments)
+    rows = np.concatenate([segments[:, 0].T, (segments[:, 1] - segments[:, 0]).T,
+                           screen[:, 0].T, (screen[:, 1] - screen[:, 0]).T])
+    behind = found.covers[tri] & (found.depth[0][tri] >= depth.max(axis=1)[seg])
+    assert behind.sum() > 10_000
+    assert not sightlines._covered(rows, seg[behind], tri[behind], found, frame.tolerance).any()
+    # (the control: front facets wholly in front of a segment cover some of them)
+    ahead = found.covers[tri] & (found.depth[1][tri] < depth.min(axis=1)[seg])
+    assert sightlines._covered(rows, seg[ahead], tri[ahead], found, frame.tolerance).sum() > 100
