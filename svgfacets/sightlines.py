@@ -491,11 +491,13 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     smooth = np.broadcast_to(np.asarray(smooth, dtype=bool), (count,))
     near = snap / view.zoom                                         # scene units
     screen = view.project(segments)                                # (S, 2, 2)
-    widen = np.asarray(snap, dtype=float) + 1e-9 * (1.0 + np.abs(screen).max())
+    slack = 1e-9 * (1.0 + np.abs(screen).max())                     # (far beyond rounding)
+    widen = np.asarray(snap, dtype=float) + slack
     # Pairs of a segment and a facet's box, then of the segment and each of
     # the facet's triangles whose own box it meets (half the boxes to sort).
-    low = np.stack([np.minimum(screen[:, 0, axis], screen[:, 1, axis]) - widen for axis in range(2)])
-    high = np.stack([np.maximum(screen[:, 0, axis], screen[:, 1, axis]) + widen for axis in range(2)])
+    tight = [np.stack([pick(screen[:, 0, axis], screen[:, 1, axis]) for axis in range(2)]) for pick in (np.minimum, np.maximum)]
+    low, high = tight[0] - widen, tight[1] + widen
+    tight = tight[0] - slack, tight[1] + slack                      # the segment's own box: what a cover can meet
     seg, cell = box_pairs(low, high, *found.cell_box, exact=False)     # (each pair is cut exactly)
     first, many = found.cells
     many = many[cell]
@@ -518,7 +520,8 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     hides = found.covers[tri]
     # Covered only: the far covers, first. A segment they cover from end to
     # end is hidden whatever else is found: its other pairs are dropped.
-    far = _chunked(rows, near, smooth, *_pick(covers, seg, tri), found, tolerance, (True, False, False))
+    far = _chunked(rows, near, smooth, *_boxes_meet(*_pick(covers, seg, tri), tight, found), found, tolerance,
+                   (True, False, False))
     full = _covered_whole(count, far)
     far = _keep_events(far, ~full[far[0]])
     open_ = ~full[seg]
@@ -529,6 +532,7 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     ask = (close & hides) | nearby
     covered = np.zeros(len(seg), dtype=bool)
     asked = np.flatnonzero(ask)
+    asked = asked[_box_meets(np.take(seg, asked), np.take(tri, asked), tight, found)]
     covered[asked] = _covered(rows, np.take(seg, asked), np.take(tri, asked), found, tolerance)
     every_part = close & hides & covered
     nearby = nearby & covered
@@ -551,6 +555,21 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     busy = np.zeros(count, dtype=bool)
     busy[events[0]] = True
     return _with_single_runs(_sweep([_bounds(np.flatnonzero(busy)), events]), busy, ~full)
+
+
+def _box_meets(seg, tri, box, found: Occluders) -> np.ndarray:
+    """``(m,) bool``: whether segment ``seg[i]``'s screen box (``box``: rows of lows,
+    then of highs) meets triangle ``tri[i]``'s: a triangle can cover a segment only there."""
+    meet = np.ones(len(seg), dtype=bool)
+    for axis in range(2):
+        meet &= np.take(found.box[axis], tri) <= np.take(box[1][axis], seg)
+        meet &= np.take(box[0][axis], seg) <= np.take(found.box[2 + axis], tri)
+    return meet
+
+
+def _boxes_meet(seg, tri, box, found: Occluders):
+    """The pairs ``seg, tri`` whose screen boxes meet (:func:`_box_meets`)."""
+    return _pick(_box_meets(seg, tri, box, found), seg, tri)
 
 
 def _chunked(rows, near, smooth, seg, tri, found, tolerance, parts):
