@@ -42,6 +42,9 @@ against the full rule (``tests/test_sightlines_culling.py``):
 - back faces deep inside a closed shape's outline (:func:`_deep_back`);
 - a planar convex quad turned one way throughout is one occluder, not two
   triangles (:func:`_whole_quads`);
+- a front triangle wholly behind the segment (its nearest corner beyond the
+  segment's farthest end) covers none of it, nor one whose screen box misses
+  the segment's own (not widened by ``snap``);
 - far covers first: a segment they cover from end to end drops its other
   pairs; the other pairs' covers next, cheap, and their nearby and *on*
   parts only where a cover is found, or where the segment may lie on a side

@@ -1,5 +1,5 @@
 """Back faces left out of line occlusion change nothing, and the box test behind it;
-front facets wholly behind a segment, left out when pairs are settled, cover none of it.
+front facets wholly behind a segment or beside its box, whose covers are not asked, cover none of it.
 
 :func:`svgfacets.sightlines.occluders` given the segments' largest ``snap``
 leaves out the back faces of closed shapes that lie inside the outline. The
@@ -173,10 +173,11 @@ def _open_hemisphere(sphere):
     return vertices, np.arange(len(vertices)).reshape(-1, corners.shape[1])
 
 
-def test_a_front_facet_wholly_behind_a_segment_covers_none_of_it():
-    """The premise of a shortcut in settling pairs: where a front facet's nearest corner
-    is no nearer than a segment's farthest end, its full cover test (screen edges and
-    plane) finds nothing, on every such candidate pair around a torus and a box."""
+def test_a_front_facet_wholly_behind_a_segment_or_beside_its_box_covers_none_of_it():
+    """The premises of two shortcuts in cutting: where a front facet's nearest corner
+    is no nearer than a segment's farthest end, or its screen box misses the segment's,
+    its full cover test (screen edges and plane) finds nothing, on every such pair
+    around a torus and a box."""
     frame = frame_of(svgfacets.torus(steps=[32, 16]), svgfacets.box(size=(0.8, 0.8, 0.8), center=(1.0, 0.0, 0.3)),
                      alpha=25, azimuth=35)
     found = sightlines.occluders(frame)
@@ -192,3 +193,8 @@ def test_a_front_facet_wholly_behind_a_segment_covers_none_of_it():
     # (the control: front facets wholly in front of a segment cover some of them)
     ahead = found.covers[tri] & (found.depth[1][tri] < depth.min(axis=1)[seg])
     assert sightlines._covered(rows, seg[ahead], tri[ahead], found, frame.tolerance).sum() > 100
+    # Nor does a front facet whose screen box misses the segment's own.
+    own = np.stack([screen.min(axis=1).T, screen.max(axis=1).T])
+    apart = found.covers[tri] & ~sightlines._box_meets(seg, tri, own, found)
+    assert apart.sum() > 100_000
+    assert not sightlines._covered(rows, seg[apart], tri[apart], found, frame.tolerance).any()
