@@ -240,6 +240,9 @@ RECORD_CHUNK = 2_000_000
 #: Candidate pairs tested at a time by :func:`box_pairs` (their work arrays stay in cache).
 CANDIDATE_CHUNK = 1 << 16
 
+#: Candidates from which :func:`box_pairs` tests them in 16-bit steps first.
+LANES_FROM = 20_000
+
 
 def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: np.ndarray, exact: bool = True):
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
@@ -289,13 +292,13 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     if cells <= 4 * len(key_b) + 1_000_000:
         sizes = np.bincount(key_b, minlength=cells)
         table = (np.cumsum(sizes) - sizes, sizes)
-    lanes_b = _lanes([np.take(v, owner_b) for v in hb[:2]], [np.take(v, owner_b) for v in lb[:2]], cx_b, cy_b,
-                     origin, cell, low_first=False)
+    lanes_b = None
     found_a, found_b = [], []
     per_box = (last_a[0] - first_a[0] + 1) * (last_a[1] - first_a[1] + 1)
     reach = np.cumsum(per_box)
     cuts = np.searchsorted(reach, np.arange(RECORD_CHUNK, int(reach[-1]), RECORD_CHUNK))
-    for start, stop in zip(np.r_[0, cuts], np.r_[cuts, len(la[0])]):
+    bounds = [0, *cuts.tolist(), len(la[0])]
+    for start, stop in zip(bounds[:-1], bounds[1:]):
         if stop <= start:
             continue
         owner, cx, cy, corner = _records([f[start:stop] for f in first_a], [f[start:stop] for f in last_a])
@@ -311,20 +314,28 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
         # record's own values are repeated over its run, not gathered; the
         # few candidates kept are found once, not masked array by array;
         # worked a cache-sized run of records at a time.)
-        lanes_a = _lanes([np.take(v, owner) for v in la[:2]], [np.take(v, owner) for v in ha[:2]], cx, cy,
-                         origin, cell, low_first=True)
         total = np.cumsum(count)
+        # (the 16-bit test only where candidates are many: for a few it costs more than it saves)
+        lanes = int(total[-1]) >= LANES_FROM
+        if lanes:
+            if lanes_b is None:
+                lanes_b = _lanes([np.take(v, owner_b) for v in hb[:2]], [np.take(v, owner_b) for v in lb[:2]],
+                                 cx_b, cy_b, origin, cell, low_first=False)
+            lanes_a = _lanes([np.take(v, owner) for v in la[:2]], [np.take(v, owner) for v in ha[:2]], cx, cy,
+                             origin, cell, low_first=True)
         steps = np.searchsorted(total, np.arange(CANDIDATE_CHUNK, int(total[-1]), CANDIDATE_CHUNK), "right")
-        for first, last in zip(np.r_[0, steps], np.r_[steps, len(key)]):
+        bounds_r = [0, *steps.tolist(), len(key)]
+        for first, last in zip(bounds_r[:-1], bounds_r[1:]):
             if last <= first:
                 continue
             run = count[first:last]
             at = np.arange(int(run.sum())) - np.repeat(np.cumsum(run) - run - begin[first:last], run)
             keep = (np.repeat(corner[first:last], run) | np.take(corner_b, at)) == 3
-            keep &= _below(np.repeat(lanes_a[first:last], run), np.take(lanes_b, at))
+            if lanes:
+                keep &= _below(np.repeat(lanes_a[first:last], run), np.take(lanes_b, at))
             hit = np.flatnonzero(keep)
             i, j = np.take(np.repeat(owner[first:last], run), hit), np.take(owner_b, np.take(at, hit))
-            if exact:
+            if exact or not lanes:
                 meet = np.ones(len(i), dtype=bool)
                 for axis in range(dims):
                     meet &= (la[axis][i] <= hb[axis][j]) & (lb[axis][j] <= ha[axis][i])

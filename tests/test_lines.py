@@ -299,10 +299,15 @@ def test_a_line_hidden_all_along_is_one_hidden_run(z):
     assert len(dashed) == 1 and dashed[0].d.count("M") == 1
 
 
-def test_box_pairs_are_the_overlapping_boxes():
+@pytest.mark.parametrize("lanes_from", [0, None])
+def test_box_pairs_are_the_overlapping_boxes(monkeypatch, lanes_from):
     """Every pair of overlapping boxes once (touching counts; points; a third coordinate
-    tested too), against all pairs tested one by one."""
+    tested too), against all pairs tested one by one; with the 16-bit candidate test
+    (which these few boxes skip unless it is asked for from 0 candidates) and without."""
+    from svgfacets import pairs
     from svgfacets.pairs import box_pairs
+    if lanes_from is not None:
+        monkeypatch.setattr(pairs, "LANES_FROM", lanes_from)
     rng = np.random.default_rng(7)
     for dims in (2, 3):
         for _ in range(20):
