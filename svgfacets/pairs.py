@@ -248,21 +248,23 @@ def box_pairs(low_a: np.ndarray, high_a: np.ndarray, low_b: np.ndarray, high_b: 
     """Pairs ``(i, j)`` of a box of the first set and one of the second that overlap (touching counts).
 
     Boxes are ``(d, n)`` rows of lows and highs (one contiguous row per
-    coordinate), ``d >= 2``; a point is a box of no size. Both sets list themselves in a grid of cells over the first two
-    coordinates, the size of the second set's median box; a pair is kept in
-    the first cell the two boxes share, so each comes once, and only if the
-    boxes overlap in every coordinate. Returns index arrays, ``i`` in
-    ascending order (``j`` in the order of the cells, the same every time).
+    coordinate), ``d >= 2``; a point is a box of no size. Both sets list
+    themselves in a grid of cells over the first two coordinates, the size of
+    the second set's median box; a pair is kept in the first cell the two
+    boxes share, so each comes once, and only if the boxes overlap in every
+    coordinate. Returns index arrays, ``i`` in ascending order (``j`` in the
+    order of the cells, the same every time).
 
     Worked on rows (numpy is many times slower along an ``(n, 2)`` array's
-    short axis than on a contiguous row). Every candidate is first tested on
-    the two boxes cut to their cell, in 16-bit fractions of it rounded
-    outwards, all four packed in 8 bytes (:func:`_lanes`: one gather per
-    candidate, one comparison): boxes that overlap meet in the first cell
-    they share, where their overlap begins. The few left are tested exactly,
-    unless ``exact`` is False: pairs whose boxes miss each other by less than
-    a step may then come too (for a caller that tests them exactly anyway),
-    and only the first two coordinates are tested.
+    short axis than on a contiguous row). Where candidates are many
+    (:data:`LANES_FROM`), each is first tested on the two boxes cut to their
+    cell, in 16-bit fractions of it rounded outwards, all four packed in 8
+    bytes (:func:`_lanes`: one gather per candidate, one comparison): boxes
+    that overlap meet in the first cell they share, where their overlap
+    begins. The few left are tested exactly, unless ``exact`` is False: pairs
+    whose boxes miss each other by less than a step may then come too (for a
+    caller that tests them exactly anyway), and only the first two
+    coordinates are tested.
     """
     empty = (np.zeros(0, np.int64), np.zeros(0, np.int64))
     if low_a.shape[1] == 0 or low_b.shape[1] == 0:

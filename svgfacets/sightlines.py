@@ -498,9 +498,10 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     widen = np.asarray(snap, dtype=float) + slack
     # Pairs of a segment and a facet's box, then of the segment and each of
     # the facet's triangles whose own box it meets (half the boxes to sort).
-    tight = [np.stack([pick(screen[:, 0, axis], screen[:, 1, axis]) for axis in range(2)]) for pick in (np.minimum, np.maximum)]
-    low, high = tight[0] - widen, tight[1] + widen
-    tight = tight[0] - slack, tight[1] + slack                      # the segment's own box: what a cover can meet
+    own = [np.stack([pick(screen[:, 0, axis], screen[:, 1, axis]) for axis in range(2)])
+           for pick in (np.minimum, np.maximum)]
+    low, high = own[0] - widen, own[1] + widen
+    tight = own[0] - slack, own[1] + slack                          # the segment's own box: what a cover can meet
     seg, cell = box_pairs(low, high, *found.cell_box, exact=False)     # (each pair is cut exactly)
     first, many = found.cells
     many = many[cell]
@@ -510,10 +511,7 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     seg, cell, many = _pick(~alone, seg, cell, many)
     seg = np.repeat(seg, many)
     tri = np.repeat(first[cell] - np.cumsum(many) + many, many) + np.arange(len(seg))
-    meet = np.ones(len(seg), dtype=bool)
-    for axis in range(2):
-        meet &= (np.take(found.box[axis], tri) <= np.take(high[axis], seg))
-        meet &= (np.take(low[axis], seg) <= np.take(found.box[2 + axis], tri))
+    meet = _box_meets(seg, tri, (low, high), found)
     seg, tri = (np.concatenate(pair) for pair in zip((seg_alone, tri_alone), _pick(meet, seg, tri)))
     # Each segment as rows (coordinates first, so that a gather gives
     # contiguous rows): its start and step in view space, then on screen.
@@ -523,8 +521,9 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
     hides = found.covers[tri]
     # Covered only: the far covers, first. A segment they cover from end to
     # end is hidden whatever else is found: its other pairs are dropped.
-    far = _chunked(rows, near, smooth, *_boxes_meet(*_pick(covers, seg, tri), tight, found), found, tolerance,
-                   (True, False, False))
+    far_seg, far_tri = _pick(covers, seg, tri)
+    far_seg, far_tri = _pick(_box_meets(far_seg, far_tri, tight, found), far_seg, far_tri)
+    far = _chunked(rows, near, smooth, far_seg, far_tri, found, tolerance, (True, False, False))
     full = _covered_whole(count, far)
     far = _keep_events(far, ~full[far[0]])
     open_ = ~full[seg]
@@ -562,17 +561,13 @@ def cut(segments: np.ndarray, snap, frame, found: Occluders | None = None, smoot
 
 def _box_meets(seg, tri, box, found: Occluders) -> np.ndarray:
     """``(m,) bool``: whether segment ``seg[i]``'s screen box (``box``: rows of lows,
-    then of highs) meets triangle ``tri[i]``'s: a triangle can cover a segment only there."""
+    then of highs) meets triangle ``tri[i]``'s (a triangle can cover a segment only
+    where its own box does)."""
     meet = np.ones(len(seg), dtype=bool)
     for axis in range(2):
         meet &= np.take(found.box[axis], tri) <= np.take(box[1][axis], seg)
         meet &= np.take(box[0][axis], seg) <= np.take(found.box[2 + axis], tri)
     return meet
-
-
-def _boxes_meet(seg, tri, box, found: Occluders):
-    """The pairs ``seg, tri`` whose screen boxes meet (:func:`_box_meets`)."""
-    return _pick(_box_meets(seg, tri, box, found), seg, tri)
 
 
 def _chunked(rows, near, smooth, seg, tri, found, tolerance, parts):
