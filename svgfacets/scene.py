@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 import numpy as np
 
-from . import colors, datafile, meshfile
+from . import colors, datafile, meshfile, reads
 from .elements import ELEMENTS, Axes, Label, Line, Point
 from .geometry import rotation
 from .shapes import KINDS, Mesh, Shape, Sphere, make
@@ -431,8 +431,13 @@ LOADER_KEYS = {"mesh": {"file": Annotated[str, Meaning(
     "instead of z: a .npy or .csv file of the heights (rows x columns), relative to the scene file's folder")]}}
 
 
-def load_scene(path) -> Scene:
-    """Read a TOML scene file; any problem raises one :class:`SceneError` line."""
+def load_scene(path, allow_read=()) -> Scene:
+    """Read a TOML scene file; any problem raises one :class:`SceneError` line.
+
+    The files the scene names (``file``, ``data``, ``values``) are read only
+    from the scene file's folder and below, symlinks resolved, and from the
+    folders in ``allow_read`` (:mod:`svgfacets.reads`).
+    """
     name = str(path)
     try:
         with open(path, "rb") as handle:
@@ -445,11 +450,12 @@ def load_scene(path) -> Scene:
         raise SceneError("toml", f"malformed TOML: {error}", name) from None
     except UnicodeDecodeError:
         raise SceneError("toml", "malformed TOML: not UTF-8 text", name) from None
-    return scene_from_dict(data, name)
+    return scene_from_dict(data, name, allow_read)
 
 
-def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
-    """A mesh entry's ``file`` (relative to the scene file's folder) read into vertices and faces."""
+def _mesh_from_file(params: dict, scene_file: str | None, where: str, roots) -> dict:
+    """A mesh entry's ``file`` (relative to the scene file's folder, within ``roots``) read into
+    vertices and faces."""
     params = dict(params)
     name = params.pop("file")
     if not isinstance(name, str) or not name:
@@ -457,11 +463,9 @@ def _mesh_from_file(params: dict, scene_file: str | None, where: str) -> dict:
     for key in ("vertices", "faces"):
         if key in params:
             raise SceneError(f"{where}.{key}", "cannot be given with file (the file holds the mesh)")
-    path = Path(name)
-    if not path.is_absolute() and scene_file is not None:
-        path = Path(scene_file).parent / path
+    path = reads.confined(name, f"{where}.file", scene_file, roots)
     try:
-        params["vertices"], params["faces"] = meshfile.load_mesh(path)
+        params["vertices"], params["faces"] = meshfile.load_mesh(path, shown=name)
     except SceneError as error:
         raise SceneError(f"{where}.file", f"{name}: {error.message}") from None
     params.setdefault("closed", "auto")
@@ -479,22 +483,21 @@ def _entry(table, cls, where: str):
         raise error.within(where) from None
 
 
-def _grid_from_file(params: dict, scene_file: str | None, where: str) -> tuple[dict, str]:
-    """A grid entry's ``data`` (relative to the scene file's folder) read into ``z``; and the name as written."""
+def _grid_from_file(params: dict, scene_file: str | None, where: str, roots) -> tuple[dict, str]:
+    """A grid entry's ``data`` (relative to the scene file's folder, within ``roots``) read into ``z``;
+    and the name as written."""
     params = dict(params)
     name = params.pop("data")
     if not isinstance(name, str) or not name:
         raise SceneError(f"{where}.data", f"must be the name of a .npy or .csv file, got {name!r}")
     if "z" in params:
         raise SceneError(f"{where}.z", "cannot be given with data (the file holds z)")
-    path = Path(name)
-    if not path.is_absolute() and scene_file is not None:
-        path = Path(scene_file).parent / path
+    path = reads.confined(name, f"{where}.data", scene_file, roots)
     params["z"] = datafile.read_grid(path, f"{where}.data", shown=name)
     return params, name
 
 
-def scene_from_dict(data: dict, file: str | None = None) -> Scene:
+def scene_from_dict(data: dict, file: str | None = None, allow_read=()) -> Scene:
     """Build a scene from parsed TOML data (tables and ``[[shape]]`` entries).
 
     A ``kind = "mesh"`` entry may name a ``file`` (.obj .stl .ply .off .glb)
@@ -502,8 +505,12 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
     (the scene file), or to the working directory without one; its
     ``closed`` is ``"auto"`` unless given. A ``kind = "grid"`` entry may name
     a ``data`` file (.npy or .csv, relative in the same way) instead of ``z``;
-    a problem with its values is reported at ``data``.
+    a problem with its values is reported at ``data``. A ``values`` string
+    names a file in the same way. Every file named is read only from the
+    folder of ``file`` (or the working directory) and below, and from the
+    folders in ``allow_read`` (:func:`svgfacets.reads.confined`).
     """
+    roots = reads.allowed_roots(file, allow_read)
     try:
         unknown_keys(data, FILE_KEYS, "")
         parts = {}
@@ -533,12 +540,13 @@ def scene_from_dict(data: dict, file: str | None = None) -> Scene:
             choice(kind, f"{where}.kind", tuple(KINDS))
             source = None
             if kind == "mesh" and "file" in params:
-                params = _mesh_from_file(params, file, where)
+                params = _mesh_from_file(params, file, where, roots)
             elif kind == "grid" and "data" in params:
-                params, source = _grid_from_file(params, file, where)
-            if isinstance(params.get("values"), str) and file is not None:
-                path = Path(params["values"])          # a file of values, relative to the scene file
-                params["values"] = str(path if path.is_absolute() else Path(file).parent / path)
+                params, source = _grid_from_file(params, file, where, roots)
+            if isinstance(params.get("values"), str):      # a file of values, relative to the scene file
+                name = params["values"]
+                path = reads.confined(name, f"{where}.values", file, roots)
+                params["values"] = reads.Named(path, name)   # read by the shape, named as written
             try:
                 shapes.append(make(kind, params))
             except SceneError as error:

@@ -332,7 +332,7 @@ def write(path, content):
 @pytest.mark.parametrize("name, content, piece", [
     ("missing.npy", None, "missing.npy does not exist"),
     ("h.txt", "1 2\n3 4\n", "must be a .npy or .csv file"),
-    ("bad.csv", "1,2,3\n4,abc,6\n", "a bad cell: could not convert string 'abc' to float64 at row 2, column 2"),
+    ("bad.csv", "1,2,3\n4,abc,6\n", "a bad cell at row 2, column 2: expected a number (or nan)"),
     ("empty-cell.csv", "1,,3\n4,5,6\n", "a bad cell"),
     ("ragged.csv", "1,2,3\n4,5\n", "the number of columns changed from 3 to 2 at row 2"),
     ("inf.csv", "1,2\n3,inf\n", "inf.csv: z[1][1] must be a finite number or nan"),
@@ -343,7 +343,7 @@ def write(path, content):
     ("objects.npy", np.array([{"a": 1}, None], dtype=object), "holds Python objects, which are not read"),
     ("cube.npy", np.zeros((2, 2, 2)), "3D array"),
     ("words.npy", np.array([["a", "b"], ["c", "d"]]), "must be numbers"),
-    ("junk.npy", b"not numpy at all", "not a .npy file (no .npy header; a pickle is never read)"),
+    ("junk.npy", b"not numpy at all", "not a .npy file numpy can read (no valid .npy header; a pickle is never read)"),
     ("pickle.npy", b"\x80\x04K\x01.", "not a .npy file"),
 ], ids=lambda value: value if isinstance(value, str) and "." in value and len(value) < 20 else "")
 def test_bad_data_files_are_one_line_naming_data(tmp_path, name, content, piece):
