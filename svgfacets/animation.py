@@ -23,7 +23,7 @@ from .render import render
 from .scene import Animation
 from .svg import number_text
 from .validate import SceneError
-from .writer import check_output, write_atomic, write_output
+from .writer import check_folder, check_output, make_folder, write_atomic, write_output
 
 
 def frame_scenes(scene, animation: Animation) -> list:
@@ -196,15 +196,13 @@ def animate(scene, path=None, frames_dir=None, *, workers: int | None = None, pr
     if path is not None:
         check_output(path)
     if frames_dir is not None:
-        folder = Path(frames_dir)
-        if folder.exists() and not folder.is_dir():
-            raise SceneError("--frames", f"{folder} exists and is not a directory")
+        folder = check_folder(frames_dir)
     texts = render_frames(frame_scenes(scene, animation), workers, progress)
     text = animated_svg(texts, animation, scene.canvas.title)
     if frames_out is not None:
         frames_out.extend(texts)
     if frames_dir is not None:
-        folder.mkdir(parents=True, exist_ok=True)
+        make_folder(folder)
         digits = max(3, len(str(len(texts) - 1)))
         for k, frame in enumerate(texts):
             write_atomic(folder / f"frame-{k:0{digits}d}.svg", frame.encode("utf-8"))

@@ -29,7 +29,7 @@ from .ordering import PairBudgetWarning
 from .render import render
 from .scene import load_scene, mesh_scene
 from .validate import SceneError
-from .writer import FORMATS, OutputError
+from .writer import FORMATS, OutputError, check_folder, check_raster
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,7 @@ class Job:
     source: str
     target: str
     scale: float = 1.0
+    allow_read: tuple = ()      # folders the scene may read beyond its own (svgfacets.reads)
 
 
 @dataclass(frozen=True)
@@ -60,17 +61,12 @@ def is_folder_output(output: str) -> bool:
     return output.endswith("/") or output.endswith(os.sep)
 
 
-def plan(sources, folder, suffix: str = ".svg", scale: float = 1.0) -> list[Job]:
+def plan(sources, folder, suffix: str = ".svg", scale: float = 1.0, allow_read: tuple = ()) -> list[Job]:
     """One job per scene file, ``folder/<stem><suffix>``; refused before any work
     when the folder cannot be one or two scenes would write the same file."""
     if suffix not in FORMATS:
         raise OutputError(f"--format: must be one of {', '.join(s[1:] for s in FORMATS)}, got {suffix[1:]!r}")
-    folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: exists and is not a directory")
-    parent = next((p for p in (folder, *folder.parents) if p.exists()), Path("."))
-    if not os.access(parent, os.W_OK):
-        raise OutputError(f"{folder}: directory {str(parent)!r} is not writable")
+    folder = check_folder(folder)
     jobs, seen = [], {}
     for source in sources:
         target = folder / (Path(source).stem + suffix)
@@ -78,20 +74,23 @@ def plan(sources, folder, suffix: str = ".svg", scale: float = 1.0) -> list[Job]
             raise OutputError(f"{target}: both {seen[target]} and {source} would be written there "
                               "(scenes in one batch need different file names)")
         seen[target] = source
-        jobs.append(Job(str(source), str(target), scale))
+        jobs.append(Job(str(source), str(target), scale, tuple(map(str, allow_read))))
     return jobs
 
 
-def load(source: str):
-    """A scene file (TOML), or a mesh file on a default scene, as ``svgfacets render`` reads it."""
-    return mesh_scene(source) if is_mesh_file(source) else load_scene(source)
+def load(source: str, allow_read: tuple = ()):
+    """A scene file (TOML), or a mesh file on a default scene, as ``svgfacets render`` reads it;
+    a scene file reads only from its folder and ``allow_read`` (:mod:`svgfacets.reads`)."""
+    return mesh_scene(source) if is_mesh_file(source) else load_scene(source, allow_read)
 
 
 def run_job(job: Job) -> Outcome:
     """Load, render and write one scene; never raises for a bad scene or output."""
     started = time.perf_counter()
     try:
-        scene = load(job.source)
+        scene = load(job.source, job.allow_read)
+        if job.target.lower().endswith(".png"):
+            check_raster(scene.canvas.width, scene.canvas.height, job.scale)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", PairBudgetWarning)
             try:
@@ -107,18 +106,49 @@ def run_job(job: Job) -> Outcome:
                        seconds=time.perf_counter() - started, crash=traceback.format_exc())
 
 
-def _ignore_interrupts() -> None:
-    # Ctrl-C reaches the whole process group: the parent alone handles it
-    # (cancels what has not started), so workers print no tracebacks.
+def _worker_signals() -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it,
+    # so workers print no tracebacks. The parent stops a worker with SIGTERM:
+    # inside a job it unwinds the job like an exception, so the atomic write
+    # it was in removes its temporary file and the old output stays whole;
+    # then (or at once, between jobs) the worker exits.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _stop_worker)
+
+
+class _Stopped(BaseException):
+    """Raised in a worker's job by SIGTERM: unwinds the job, then the worker exits."""
+
+
+_in_job = False
+
+
+def _stop_worker(signum, frame):
+    if _in_job:
+        raise _Stopped
+    os._exit(128 + signum)
+
+
+def _pooled_job(job: Job) -> Outcome:
+    """:func:`run_job` in a worker process, stoppable by SIGTERM at any point."""
+    global _in_job
+    _in_job = True
+    try:
+        return run_job(job)
+    except _Stopped:
+        os._exit(128 + signal.SIGTERM)
+    finally:
+        _in_job = False
 
 
 class Interrupted(KeyboardInterrupt):
-    """Ctrl-C during a batch: ``outcomes`` holds the jobs finished before it."""
+    """Ctrl-C during a batch: ``outcomes`` holds the jobs finished before it,
+    ``written`` the jobs whose file was written (finished, or renamed into
+    place as the batch stopped), ``missing`` the others, in the jobs' order."""
 
-    def __init__(self, outcomes: list[Outcome]):
+    def __init__(self, outcomes: list[Outcome], written: list[Job], missing: list[Job]):
         super().__init__()
-        self.outcomes = outcomes
+        self.outcomes, self.written, self.missing = outcomes, written, missing
 
 
 def worker_count(workers: int | None, jobs: int) -> int:
@@ -131,10 +161,14 @@ def run(jobs: list[Job], workers: int | None = None, progress=None) -> list[Outc
 
     ``workers`` processes (default: the CPU count, never more than the jobs);
     one worker runs the jobs in this process, one after the other.
-    ``progress(done, total)`` is called after each job.
+    ``progress(done, total)`` is called after each job. Ctrl-C stops the
+    batch at once: the running scenes are stopped (their temporary files
+    removed, their old outputs left whole), the others are not started, and
+    :class:`Interrupted` says which files were written.
     """
     workers = worker_count(workers, len(jobs))
     outcomes: dict[int, Outcome] = {}
+    before = [_identity(job.target) for job in jobs]
     try:
         if workers == 1:
             for index, job in enumerate(jobs):
@@ -142,24 +176,52 @@ def run(jobs: list[Job], workers: int | None = None, progress=None) -> list[Outc
                 if progress:
                     progress(len(outcomes), len(jobs))
         else:
-            with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts) as pool:
-                futures = {pool.submit(run_job, job): index for index, job in enumerate(jobs)}
-                try:
-                    for future in as_completed(futures):
-                        outcomes[futures[future]] = future.result()
-                        if progress:
-                            progress(len(outcomes), len(jobs))
-                except KeyboardInterrupt:
-                    for future in futures:
-                        future.cancel()
-                    pool.shutdown(wait=True, cancel_futures=True)     # the running ones finish their file
-                    for future, index in futures.items():
-                        if future.done() and not future.cancelled():
-                            outcomes[index] = future.result()
-                    raise
+            pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_signals)
+            futures = {pool.submit(_pooled_job, job): index for index, job in enumerate(jobs)}
+            try:
+                for future in as_completed(futures):
+                    outcomes[futures[future]] = future.result()
+                    if progress:
+                        progress(len(outcomes), len(jobs))
+            except KeyboardInterrupt:
+                for future in futures:
+                    future.cancel()
+                _stop(pool)
+                for future, index in futures.items():
+                    if future.done() and not future.cancelled() and future.exception() is None:
+                        outcomes[index] = future.result()
+                raise
+            finally:
+                pool.shutdown(wait=True, cancel_futures=True)
     except KeyboardInterrupt:
-        raise Interrupted([outcomes[i] for i in sorted(outcomes)]) from None
+        finished = [outcomes[i] for i in sorted(outcomes)]
+        written = [job for i, job in enumerate(jobs)
+                   if (i in outcomes and outcomes[i].error is None)
+                   or (i not in outcomes and _identity(job.target) not in (None, before[i]))]
+        missing = [job for job in jobs if job not in written]
+        raise Interrupted(finished, written, missing) from None
     return [outcomes[i] for i in range(len(jobs))]
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Stop the pool's workers now (SIGTERM, which each worker turns into an exit that
+    cleans up its atomic write), and wait for them to end."""
+    processes = list(getattr(pool, "_processes", {}).values())
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=30)
+
+
+def _identity(path: str):
+    """``(device, inode, mtime)`` of the file at ``path``, or ``None``: an atomic write
+    replaces the file, so a changed identity means it was written."""
+    try:
+        info = os.stat(path)
+    except OSError:
+        return None
+    return info.st_dev, info.st_ino, info.st_mtime_ns
 
 
 def progress_bar(stream=None):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 import traceback
@@ -18,7 +19,8 @@ from .ordering import PairBudgetWarning
 from .scene import gallery_scenes, load_scene, seed_scene
 from .validate import SceneError
 from .schema import schema_text
-from .writer import FORMATS, OutputError, check_output, write_atomic, write_output
+from .writer import (FORMATS, OutputError, check_folder, check_output, check_raster, make_folder, write_atomic,
+                     write_output)
 
 MAX_SCALE = 32.0
 
@@ -45,6 +47,9 @@ def parser() -> argparse.ArgumentParser:
                      help="a batch's output format (default svg)")
     run.add_argument("--workers", type=int, default=None, metavar="N",
                      help="a batch's processes (default: one per core)")
+    run.add_argument("--allow-read", action="append", default=[], metavar="DIR",
+                     help="let the scenes read files (file, data, values) from DIR and below too; "
+                          "by default a scene reads only from its own folder (repeatable)")
     run.add_argument("-v", "--verbose", action="store_true", help="print what the render did")
     run.add_argument("--debug", action="store_true", help="show tracebacks")
     anim = commands.add_parser("animate", help="render a scene's [animation] as an animated SVG",
@@ -55,6 +60,8 @@ def parser() -> argparse.ArgumentParser:
     anim.add_argument("-o", "--output", help="the animated SVG")
     anim.add_argument("--frames", metavar="DIR", help="also write frame-000.svg, frame-001.svg, ... here")
     anim.add_argument("--workers", type=int, default=None, help="processes (default: one per core)")
+    anim.add_argument("--allow-read", action="append", default=[], metavar="DIR",
+                      help="let the scene read files from DIR and below too (repeatable)")
     anim.add_argument("--debug", action="store_true", help="show tracebacks")
     gallery = commands.add_parser("gallery", help="regenerate every gallery figure",
                                   description="Render every gallery scene to SVG and a PNG preview.")
@@ -125,6 +132,12 @@ def main(argv=None) -> int:
             traceback.print_exc()
         print(f"svgfacets: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:                  # the system's refusal not met by a check: still one line
+        if args.debug:
+            traceback.print_exc()
+        where = f"{error.filename}: " if error.filename else ""
+        print(f"svgfacets: error: {where}{error.strerror or error}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("svgfacets: interrupted; no file written", file=sys.stderr)
         return 130
@@ -144,7 +157,9 @@ def render_command(args) -> int:
     if not to_stdout:
         check_output(args.output)
     # a scene file, or a model straight from its file on a default scene (as a batch reads it)
-    scene = batch.load(args.scene) if args.scene else seed_scene()
+    scene = batch.load(args.scene, tuple(args.allow_read)) if args.scene else seed_scene()
+    if not to_stdout and Path(args.output).suffix.lower() == ".png":
+        check_raster(scene.canvas.width, scene.canvas.height, args.scale)
     stats = Stats()
     started = time.perf_counter()
     try:
@@ -159,7 +174,7 @@ def render_command(args) -> int:
         else:
             warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
     if to_stdout:
-        sys.stdout.write(text)
+        write_stdout(text)
     if args.verbose:
         clipped = f"{stats.clipped} behind the near plane, " if stats.clipped else ""
         print(f"svgfacets: {stats.facets} facets, {stats.dropped} zero-area dropped, {clipped}"
@@ -172,6 +187,21 @@ def render_command(args) -> int:
     return 0
 
 
+def write_stdout(text: str) -> None:
+    """``text`` on standard output, or one :class:`OutputError` line when it cannot
+    be written (a full device, a closed pipe); the interpreter's own flush at
+    exit then has nothing left to fail on."""
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except OSError as error:
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        raise OutputError(f"standard output: cannot be written ({error.strerror or 'an error'})") from None
+
+
 def batch_command(args) -> int:
     """Several scenes (or -o DIR/): each to DIR/<stem>.<format>, in parallel; exit 2 if any failed."""
     if not args.scene:
@@ -180,15 +210,15 @@ def batch_command(args) -> int:
         raise OutputError(f"{args.output}: several scenes are written to a folder: give -o DIR/")
     if args.workers is not None and args.workers < 1:
         raise OutputError(f"--workers: must be >= 1, got {args.workers}")
-    jobs = batch.plan(args.scene, args.output, f".{args.format or 'svg'}", args.scale)
-    Path(args.output).mkdir(parents=True, exist_ok=True)
+    jobs = batch.plan(args.scene, args.output, f".{args.format or 'svg'}", args.scale, tuple(args.allow_read))
+    make_folder(args.output)
     workers = batch.worker_count(args.workers, len(jobs))
     started = time.perf_counter()
     try:
         outcomes = batch.run(jobs, workers, batch.progress_bar(sys.stderr))
-        interrupted = False
+        interrupted = None
     except batch.Interrupted as stop:
-        outcomes, interrupted = stop.outcomes, True
+        outcomes, interrupted = stop.outcomes, stop
         if is_terminal(sys.stderr):
             print(file=sys.stderr)            # end the progress bar's line
     for outcome in outcomes:                  # in the order given, whatever finished first
@@ -202,10 +232,10 @@ def batch_command(args) -> int:
             print(f"svgfacets: {outcome.job.source} -> {outcome.job.target}: "
                   f"{outcome.size:,} bytes of SVG; {outcome.seconds:.3f} s", file=sys.stderr)
     seconds = time.perf_counter() - started
-    if interrupted:
-        written = sum(o.error is None for o in outcomes)
-        print(f"svgfacets: interrupted: {written} of {len(jobs)} scenes written to {args.output}, "
-              "the others not", file=sys.stderr)
+    if interrupted is not None:
+        missing = ", ".join(job.source for job in interrupted.missing)
+        print(f"svgfacets: interrupted: {len(interrupted.written)} of {len(jobs)} scenes written to "
+              f"{args.output}; not written: {missing}", file=sys.stderr)
         return 130
     print(batch.summary(outcomes, args.output, workers, seconds), file=sys.stderr)
     if any(o.crash for o in outcomes):
@@ -220,7 +250,9 @@ def animate_command(args) -> int:
         raise OutputError(f"{args.output}: an animation is written as .svg")
     if args.workers is not None and args.workers < 1:
         raise OutputError(f"--workers: must be >= 1, got {args.workers}")
-    scene = load_scene(args.scene)
+    if args.frames is not None:
+        check_folder(args.frames)
+    scene = load_scene(args.scene, tuple(args.allow_read))
     if scene.animation is None:
         raise SceneError("animation", "the scene has no [animation] table", args.scene)
     try:
@@ -242,10 +274,7 @@ def gallery_command(args) -> int:
             raise OutputError(f"gallery: no figure named {unknown[0]!r}; the figures are "
                               + ", ".join(sorted(known)))
         scenes = [known[name.removesuffix(".toml")] for name in dict.fromkeys(args.names)]
-    folder = Path(args.output)
-    if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{folder}: exists and is not a directory")
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = make_folder(args.output)
     for number, path in enumerate(scenes, 1):
         started = time.perf_counter()
         print(f"[{number}/{len(scenes)}] {path.stem} ...", end="", file=sys.stderr, flush=True)
@@ -317,10 +346,7 @@ def schema_command(args) -> int:
         raise OutputError(f"{target}: is a directory")
     if not (target.parent if str(target.parent) else Path(".")).is_dir():
         raise OutputError(f"{target}: directory {str(target.parent)!r} does not exist")
-    try:
-        write_atomic(target, text.encode("utf-8"))
-    except OSError as error:
-        raise OutputError(f"{target}: cannot be written ({error.strerror or error})") from None
+    write_atomic(target, text.encode("utf-8"))
     return 0
 
 

@@ -32,18 +32,22 @@ def allowed_roots(scene_file, allow_read=()) -> tuple[Path, ...]:
     return tuple(dict.fromkeys(Path(os.path.realpath(folder)) for folder in (base, *allow_read)))
 
 
-def confined(name: str, key: str, scene_file, roots: tuple[Path, ...]) -> Path:
+def confined(name: str, key: str, scene_file, roots: tuple[Path, ...], place: str | None = None) -> Path:
     """``name`` (as the scene wrote it) resolved against the scene file's folder, if it lies
     within ``roots``; else a :class:`SceneError` at ``key`` naming the rule.
 
     The path is resolved through every symlink (``os.path.realpath``) before
     it is compared, so a link inside the folder to a file outside is refused
     too. The resolved path is returned: the file read is the file checked.
+    ``place`` names the allowed folder in the message (default: the scene
+    file's folder, or the working directory).
     """
     base = Path(scene_file).parent if scene_file is not None else Path(".")
     resolved = Path(os.path.realpath(base / name))
     if any(resolved == root or resolved.is_relative_to(root) for root in roots):
         return resolved
+    if place is not None:
+        raise SceneError(key, f"{name}: is outside {place} (symlinks resolved)")
     where = "the scene file's folder" if scene_file is not None else "the working directory"
     widen = " or the allowed folders" if len(roots) > 1 else ""
     raise SceneError(key, f"{name}: is outside {where}{widen}: a scene reads files only from its own "

@@ -7,7 +7,9 @@ In ``conf.py``: ``extensions = ["svgfacets.sphinxext"]`` (Sphinx is in the
        :alt: A torus and its shadow
 
 The path is relative to the document, or to the source folder when it starts
-with ``/`` (as for Sphinx's ``image`` directive). The scene is read and
+with ``/`` (as for Sphinx's ``image`` directive). The scene file, and every
+file it names, must lie in the documentation's source folder (symlinks
+resolved): a contributed page cannot draw files from elsewhere. The scene is read and
 rendered when the document is read, so a bad scene is a Sphinx warning
 naming the document's line and the scene's one-line error, and the document
 is read again when the scene file changes. HTML builders get the SVG, as
@@ -29,7 +31,7 @@ from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx.util.docutils import SphinxDirective
 
-from . import __version__
+from . import __version__, reads
 from .render import render
 from .scene import load_scene
 from .validate import SceneError
@@ -50,8 +52,12 @@ class SvgfacetsDirective(SphinxDirective):
     def run(self) -> list[nodes.Node]:
         relative, absolute = self.env.relfn2path(self.arguments[0], self.env.docname)
         self.env.note_dependency(relative)
+        source = Path(self.env.srcdir)
         try:
-            scene = load_scene(absolute)
+            # a contributed page may name any scene: it and its files are read from the source folder only
+            reads.confined(absolute, "scene", None, reads.allowed_roots(source / "conf.py"),
+                           place="the documentation's source folder")
+            scene = load_scene(absolute, allow_read=[source])
             svg = render(scene)
         except SceneError as error:
             return [self.state.document.reporter.warning(

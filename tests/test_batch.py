@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -201,28 +202,36 @@ def test_an_animation_writes_no_carriage_returns_into_a_log(tmp_path):
     assert (tmp_path / "wave.svg").read_bytes().count(b"<animate") == 2
 
 
-def test_an_interrupted_batch_says_what_was_written(tmp_path):
-    """SIGINT once the first file exists (not after a fixed wait): the running
-    scenes finish their files, the others are not started, exit status 130."""
+def test_an_interrupted_batch_stops_at_once_and_says_what_was_not_written(tmp_path):
+    """SIGINT once the first file exists (not after a fixed wait): a small scene
+    is written first while a large one (seconds of work) runs beside it. The
+    batch stops at once: the large running scene is stopped, not finished, and
+    the others are not started; exit status 130; no temporary file is left, the
+    old output of a stopped scene is whole, and the message names every scene
+    not written."""
+    small = "[canvas]\nwidth = 60\nheight = 60\n[[shape]]\nkind = 'sphere'\nmeridians = 8\nparallels = 4\n"
+    large = ("[canvas]\nwidth = 400\nheight = 400\n[[shape]]\nkind = 'sphere'\n"
+             "meridians = 900\nparallels = 900\n")
     scenes = []
-    for i in range(8):
+    for i in range(6):
         path = tmp_path / f"s{i}.toml"
-        path.write_text("[canvas]\nwidth = 400\nheight = 400\n[[shape]]\nkind = 'sphere'\n"
-                        "meridians = 300\nparallels = 300\n")
+        path.write_text(small if i == 0 else large)
         scenes.append(path)
     out = tmp_path / "out"
+    out.mkdir()
+    (out / "s1.svg").write_bytes(b"<svg>an earlier render</svg>")
     process = subprocess.Popen([sys.executable, "-m", "svgfacets", "render", *map(str, scenes), "-o", f"{out}/",
                                 "--workers", "2"], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 120
-    while not (out.is_dir() and any(p.suffix == ".svg" for p in out.iterdir())):
+    while not (out / "s0.svg").exists():
         assert process.poll() is None and time.monotonic() < deadline
         time.sleep(0.01)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130
-    written = sorted(p.name for p in out.iterdir())
-    assert all(name.endswith(".svg") for name in written)          # no .part left
-    assert 1 <= len(written) < 8
-    assert err.decode() == (f"svgfacets: interrupted: {len(written)} of 8 scenes written to {out}/, "
-                            "the others not\n")
+    assert sorted(p.name for p in out.iterdir()) == ["s0.svg", "s1.svg"]        # no .part left
+    assert (out / "s1.svg").read_bytes() == b"<svg>an earlier render</svg>"   # s1 was stopped, not finished
+    ET.fromstring((out / "s0.svg").read_bytes())
+    missing = ", ".join(str(path) for path in scenes[1:])
+    assert err.decode() == f"svgfacets: interrupted: 1 of 6 scenes written to {out}/; not written: {missing}\n"

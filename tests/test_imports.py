@@ -29,7 +29,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "svgfacets"
 
 LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids", "heightfield",
-             "datafile", "teapot_data", "colormaps", "colormap_tables", "values"},
+             "datafile", "teapot_data", "colormaps", "colormap_tables", "values", "reads"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
                  "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
