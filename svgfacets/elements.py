@@ -21,7 +21,7 @@ import numpy as np
 
 from . import colors
 from .expression import as_function, evaluate_finite
-from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked, choice,
+from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked, choice, no_masks,
                        number, text, vector)
 
 #: What becomes of the parts of a line that a facet hides.
@@ -73,6 +73,7 @@ def _dash(value, key: str):
 
 def _points(value, key: str) -> np.ndarray:
     """``(n, 3)`` finite points from a list of [x, y, z] or an array."""
+    value = no_masks(value, key)
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):

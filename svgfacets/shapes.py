@@ -24,7 +24,7 @@ from .elements import AUTO, HIDDEN, LineColor, Px
 from .expression import as_function, evaluate_finite
 from .geometry import RELATIVE_TOLERANCE, place, rotation
 from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean, check_budget,
-                       checked, choice, number, unknown_keys, vector)
+                       checked, choice, masks_as_holes, no_masks, number, unknown_keys, vector)
 
 #: A length or size that must be > 0.
 Positive = Annotated[float, Bounds(0, low_open=True)]
@@ -633,8 +633,9 @@ class Mesh(Shape):
 
     def __post_init__(self):
         self._check_common()
+        given = no_masks(self.vertices, "vertices")
         try:
-            vertices = np.asarray(self.vertices, dtype=float) if len(self.vertices) else np.zeros((0, 3))
+            vertices = np.asarray(given, dtype=float) if len(given) else np.zeros((0, 3))
         except (TypeError, ValueError):
             raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points") from None
         if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) < 3:
@@ -728,6 +729,7 @@ def mesh(vertices, faces=None, **params) -> Mesh:
             params.setdefault("closed", "auto")
         else:
             vertices, faces = _mesh_object(vertices)
+    vertices = no_masks(vertices, "vertices")
     try:
         vertices = np.asarray(vertices, dtype=float)
     except (TypeError, ValueError):
@@ -929,7 +931,9 @@ def _is_array(value) -> bool:
 
 
 def _table(value, key: str) -> np.ndarray:
-    """``(m, n) float``: rows of numbers (NaN kept), from a numpy array or lists of rows."""
+    """``(m, n) float``: rows of numbers (NaN kept, masked entries of a numpy masked array as NaN),
+    from a numpy array or lists of rows."""
+    value = masks_as_holes(value)
     if isinstance(value, np.ndarray):
         if value.dtype.kind not in "iuf":
             raise SceneError(key, f"must hold numbers, got an array of {value.dtype}")
@@ -980,6 +984,7 @@ def _axis(value, key: str, along: str, count: int, shape: tuple) -> np.ndarray:
     elif isinstance(value, np.ndarray) and value.ndim != 1:
         raise SceneError(key, f"must be a 1D or 2D array, got shape {value.shape}")
     else:
+        value = no_masks(value, key)
         if isinstance(value, np.ndarray):
             value = value.tolist() if value.dtype.kind in "iuf" else list(value)
         if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
@@ -1074,7 +1079,7 @@ class _OnGrid:
         else:
             Shape.check_values(self, facets, vertices)
         if self._values is not None and np.isnan(self.facet_values(None)).any():
-            raise SceneError("values", "is nan where the surface is drawn (nan is only for its holes)")
+            raise SceneError("values", "is nan (or masked) where the surface is drawn (nan and masked values are only for its holes)")
 
     def _vertex_order(self, values):
         return self._layout(values).ravel()

@@ -15,6 +15,8 @@ import typing
 from dataclasses import dataclass
 from functools import cache
 
+import numpy as np
+
 #: The largest number of facets a scene may ask for before anything is
 #: allocated. About 2,000,000 facets keeps a render well within 2 GB (each
 #: facet costs a few hundred bytes through the pipeline). Raise it with the
@@ -262,3 +264,25 @@ def unknown_keys(table: dict, allowed, prefix: str) -> None:
 def _show(value) -> str:
     text = repr(value)
     return text if len(text) <= 40 else text[:37] + "..."
+
+
+def masks_as_holes(value):
+    """A numpy masked array with its masked entries as NaN, the hole a surface's
+    z (and x, y) and ``values`` already take; any other value as it is."""
+    if isinstance(value, np.ma.MaskedArray):
+        if value.dtype.kind not in "biuf":
+            return np.ma.getdata(value)          # not numbers: refused where it is read
+        return np.ma.filled(value.astype(np.float64), np.nan)
+    return value
+
+
+def no_masks(value, key: str):
+    """A numpy masked array's data when nothing is masked; a :class:`SceneError` at
+    ``key`` when something is (coordinates where a hole means nothing: a mesh's
+    vertices, a line's points, a 1D grid axis); any other value as it is."""
+    if isinstance(value, np.ma.MaskedArray):
+        if np.ma.is_masked(value):
+            raise SceneError(key, "has masked values, which are holes only in a surface's z, its 2D x and y, "
+                                  "and values; fill them (numpy.ma.filled) or leave those points out")
+        return np.ma.getdata(value)
+    return value

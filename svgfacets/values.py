@@ -12,7 +12,7 @@ import os
 import numpy as np
 
 from . import datafile
-from .validate import MAX_MAGNITUDE, SceneError
+from .validate import MAX_MAGNITUDE, SceneError, masks_as_holes
 
 def read_values(path, key: str = "values", holes: bool = False) -> np.ndarray:
     """The numbers of a ``.npy`` or ``.csv`` file, checked as :func:`as_values` checks a list (1D or 2D)."""
@@ -30,6 +30,7 @@ def as_values(data, key: str = "values", source: str | None = None, holes: bool 
     where = f"{source}: " if source else ""
     if isinstance(data, (str, os.PathLike)):
         return read_values(data, key, holes)
+    data = masks_as_holes(data)
     if isinstance(data, np.ndarray) and data.dtype.kind not in "biuf":
         raise SceneError(key, f"{where}must hold numbers, got an array of {data.dtype}")
     try:

@@ -291,7 +291,7 @@ def test_grid_values_per_vertex_and_per_cell_in_the_layout_of_z():
     assert np.array_equal(by_cell.facet_values(corners), 10 * low[:, 1] + low[:, 0])
     bad = per_vertex.copy()
     bad[0, 0] = np.nan
-    with pytest.raises(SceneError, match=r"values: is nan where the surface is drawn"):
+    with pytest.raises(SceneError, match=r"values: is nan \(or masked\) where the surface is drawn"):
         sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=bad)])
     with pytest.raises(SceneError, match=r"values: must be rows of shape \(5, 7\) \(one per vertex\) or \(4, 6\)"):
         sf.Scene([sf.grid(z=z, x=x, y=y, color_by="values", values=np.ones((7, 5)))])
