@@ -95,3 +95,29 @@ def test_latex_builder_writes_a_pdf(project):
     assert data.startswith(b"%PDF-") and b"%%EOF" in data[-64:]
     tex = next(out.glob("*.tex")).read_text()
     assert tex.count(f"\\sphinxincludegraphics[]{{{pdfs[0].name}}}") == 2
+
+
+def test_a_page_reads_only_from_the_source_folder(project):
+    """A contributed page cannot draw files from outside the documentation's source
+    folder: neither a scene file outside it nor a scene inside that names a file
+    outside (both warnings, nothing drawn); a scene in a subfolder may read a file
+    elsewhere in the source folder."""
+    outside = project.parent / "outside"
+    outside.mkdir()
+    (outside / "h.csv").write_text("0,1\n1,2\n")
+    shutil.copy(SCENE, outside / "scene.toml")
+    (project / "data").mkdir()
+    (project / "data" / "h.csv").write_text("0,1\n1,2\n")
+    (project / "figures" / "reach.toml").write_text('[[shape]]\nkind = "grid"\ndata = "../../outside/h.csv"\n')
+    (project / "figures" / "sibling.toml").write_text('[[shape]]\nkind = "grid"\ndata = "../data/h.csv"\n')
+    (project / "index.rst").write_text("Figures\n=======\n\n.. svgfacets:: ../outside/scene.toml\n\n"
+                                       ".. svgfacets:: figures/reach.toml\n\n.. svgfacets:: figures/sibling.toml\n")
+    out, warnings = build(project, "html")
+    lines = [line for line in warnings.splitlines() if "WARNING: svgfacets:" in line]
+    assert len(lines) == 2, warnings
+    assert "index.rst:4: WARNING: svgfacets: ../outside/scene.toml: scene: " in lines[0]
+    assert "is outside the documentation's source folder" in lines[0]
+    assert "index.rst:6: WARNING: svgfacets: figures/reach.toml: shape[0].data: ../../outside/h.csv: is outside" \
+        in lines[1]
+    # the sibling's figure and sub/page.rst's pyramids, nothing of the refused two
+    assert len(list((out / "_images").glob("svgfacets-*.svg"))) == 2
