@@ -12,15 +12,12 @@ import traceback
 import warnings
 from pathlib import Path
 
-from . import __version__, batch
-from .animation import animate, is_terminal, progress_bar, strip
-from .render import Stats, render
-from .ordering import PairBudgetWarning
-from .scene import gallery_scenes, load_scene, seed_scene
-from .validate import SceneError
-from .schema import schema_text
+from . import __version__
 from .writer import (FORMATS, OutputError, check_folder, check_output, check_raster, make_folder, write_atomic,
                      write_output)
+
+# Each command imports the pipeline it runs (numpy, the shapes, svgwrite) when it runs:
+# `svgfacets --version` and `--help` load none of it.
 
 MAX_SCALE = 32.0
 
@@ -115,6 +112,8 @@ def main(argv=None) -> int:
     if args.command is None:
         parser().print_help()
         return 2
+    from .validate import SceneError
+
     try:
         if args.command == "render":
             return render_command(args)
@@ -144,6 +143,12 @@ def main(argv=None) -> int:
 
 
 def render_command(args) -> int:
+    from . import batch
+    from .ordering import PairBudgetWarning
+    from .render import Stats, render
+    from .scene import seed_scene
+    from .validate import SceneError
+
     if not (math.isfinite(args.scale) and 0 < args.scale <= MAX_SCALE):
         raise OutputError(f"--scale: must be a number > 0 and <= {MAX_SCALE}, got {args.scale}")
     if len(args.scene) > 1 or batch.is_folder_output(args.output):
@@ -204,6 +209,9 @@ def write_stdout(text: str) -> None:
 
 def batch_command(args) -> int:
     """Several scenes (or -o DIR/): each to DIR/<stem>.<format>, in parallel; exit 2 if any failed."""
+    from . import batch
+    from .animation import is_terminal
+
     if not args.scene:
         raise OutputError(f"{args.output}: a folder output needs the scene files to render into it")
     if args.output == "-" or not batch.is_folder_output(args.output) and not Path(args.output).is_dir():
@@ -244,6 +252,10 @@ def batch_command(args) -> int:
 
 
 def animate_command(args) -> int:
+    from .animation import animate, is_terminal, progress_bar
+    from .scene import load_scene
+    from .validate import SceneError
+
     if args.output is None and args.frames is None:
         raise OutputError("animate: give -o OUT.svg and/or --frames DIR")
     if args.output is not None and Path(args.output).suffix.lower() != ".svg":
@@ -264,6 +276,10 @@ def animate_command(args) -> int:
 
 
 def gallery_command(args) -> int:
+    from .animation import animate, strip
+    from .render import render
+    from .scene import gallery_scenes, load_scene
+
     scenes = gallery_scenes()
     if not scenes:
         raise OutputError("gallery: no gallery scenes found (is the package installed whole?)")
@@ -337,6 +353,8 @@ def comparison_json(result, args) -> str:
 
 
 def schema_command(args) -> int:
+    from .schema import schema_text
+
     text = schema_text()
     if args.output is None:
         sys.stdout.write(text)

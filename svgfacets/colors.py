@@ -11,8 +11,6 @@ from functools import lru_cache
 from typing import Annotated, Literal
 
 import numpy as np
-import tinycss2
-import tinycss2.color4
 
 from .validate import Meaning, SceneError
 
@@ -67,6 +65,8 @@ def parse_color(value, key: str = "color") -> tuple[int, int, int]:
 @lru_cache(maxsize=4096)
 def _parse(text: str):
     """(r, g, b), or the reason ``text`` is refused (cached: ramps ask again and again)."""
+    import tinycss2.color4      # on the first colour read, not at `import svgfacets`
+
     color = tinycss2.color4.parse_color(text)
     if color is None:
         return f"must be a colour ({_FORMS})"
@@ -86,6 +86,8 @@ def _parse(text: str):
 def _alpha_token_is_one(text: str) -> bool:
     """tinycss2 clips an alpha such as ``rgba(1, 2, 3, 4)`` to 1: read the alpha token itself,
     the one after ``/`` (``rgb(1 2 3 / 0.5)``) or the fourth of the commas (``rgba(1, 2, 3, 0.5)``)."""
+    import tinycss2
+
     token = tinycss2.parse_one_component_value(text)
     if token.type != "function":
         return True                                # names and hex: color.alpha says it all

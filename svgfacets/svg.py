@@ -25,7 +25,6 @@ import hashlib
 from dataclasses import dataclass, field
 
 import numpy as np
-import svgwrite
 
 #: Width (px) of the underlay's stroke; see tests/test_seams.py and the README.
 #: ``None`` leaves the underlay out (only for measuring what it buys).
@@ -153,6 +152,8 @@ def to_svg(picture: Picture) -> str:
     references; no paint goes through CSS (an inline ``<style>`` applies
     to the whole page, and some renderers ignore it).
     """
+    import svgwrite     # on first use: its grammar costs a tenth of a second, which `import svgfacets` must not pay
+
     s = picture.units
     prefix = figure_prefix(picture)
     # A colour bar widens the picture beyond the canvas, on its side.

@@ -12,7 +12,8 @@ inside a function. The layers, lowest first::
 
 A module may import its own layer or lower ones. Function-level imports of
 svgfacets modules are allowed only where a cycle or a heavy optional part
-must wait: the CLI's per-command imports and the notebook hooks of
+must wait: the CLI's per-command imports (so that ``svgfacets --version``
+loads no numpy: tests/test_startup.py) and the notebook hooks of
 ``Scene`` (``_repr_svg_``, ``_repr_png_``, ``_repr_mimebundle_``), which
 hand the scene to :class:`svgfacets.figures.Figure`: ``figures`` imports
 the renderer, which imports ``scene``.
@@ -39,7 +40,7 @@ LAYERS = {
 }
 RANK = {name: rank for rank, layer in enumerate(LAYERS.values()) for name in layer}
 #: (module, imported) pairs allowed inside functions.
-LATE = {("scene", "figures"), ("cli", "measure")}
+LATE = {("scene", "figures")} | {("cli", module) for layer in LAYERS.values() for module in layer}
 
 
 def modules() -> dict[str, Path]:
