@@ -159,7 +159,13 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     # no normal (nothing facing, hiding nothing), and the triangles kept are
     # taken out once, at the end.
     facet_normal = _take(facets.normal.T, owner)
-    cross *= np.where(keep, np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0), 0.0)
+    # The normal is the facet's (turned towards the side seen), so it may point
+    # against the corners' winding: a two-sided facet seen from behind (turned
+    # towards the eye by the frame), on a Moebius strip wherever the strip's
+    # orientation, which flips at its seam, points away. `wound` is -1 there:
+    # the in-plane edge forms are made from the winding, not from the normal.
+    wound = np.where(_dot(cross, facet_normal) < 0, -1.0, 1.0)
+    cross *= np.where(keep, wound, 0.0)
     normal = cross / np.where(keep, length, 1.0)
     towards = facets.normal @ view.eye > 1e-12
     front = (facets.two_sided | towards)[owner]
@@ -190,7 +196,7 @@ def occluders(frame, margin: float | None = None) -> Occluders:
     # A planar convex quad whose corners all face one way (everywhere but at
     # the outline, on a sphere) is one occluder: its two triangles' covers
     # join at the diagonal, and which side is on is the same everywhere.
-    whole = _whole_quads(k, tri, owner, keep, normal, facing, frame.tolerance)
+    whole = _whole_quads(k, tri, owner, keep, normal, wound, facing, frame.tolerance)
     single = keep.copy()
     single[whole] = single[whole + 1] = False
     parts = []
@@ -198,14 +204,14 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         quad = [_take(tri[0], whole), _take(tri[1], whole), _take(tri[2], whole), _take(tri[2], whole + 1)]
         parts.append(_polygons(quad, [_take(screen[0], whole), _take(screen[1], whole), _take(screen[2], whole),
                                       _take(screen[2], whole + 1)], _take(normal, whole), None,
-                               np.where(facing[0][whole] > 0, 1.0, -1.0), view, k,
+                               np.where(facing[0][whole] > 0, 1.0, -1.0), view, k, wound[whole],
                                extra=np.sqrt(_dot(quad[2] - quad[0], quad[2] - quad[0]))))
         parts[-1].update(front=front[whole], closed=closed[whole], covers=covers[whole], ahead=ahead[whole],
                          turns=facing[0][whole] < 0, first=np.arange(len(whole)), many=np.ones(len(whole), np.int64))
     if single.any() or not parts:
         pick = np.flatnonzero(single)
         part = _polygons([_take(c, pick) for c in tri], [_take(c, pick) for c in screen], _take(normal, pick),
-                         [f[pick] for f in facing], None, view, max(k, 3) if parts else 3)
+                         [f[pick] for f in facing], None, view, max(k, 3) if parts else 3, wound[pick])
         owned = owner[pick]
         first = np.flatnonzero(np.r_[True, owned[1:] != owned[:-1]]) if len(owned) else np.zeros(0, np.int64)
         part.update(front=front[pick], closed=closed[pick], covers=covers[pick], ahead=ahead[pick],
@@ -228,12 +234,12 @@ def occluders(frame, margin: float | None = None) -> Occluders:
         ground=getattr(frame, "ground", None))           # in view space, like the facets
 
 
-def _whole_quads(k, tri, owner, keep, normal, facing, tolerance) -> np.ndarray:
+def _whole_quads(k, tri, owner, keep, normal, wound, facing, tolerance) -> np.ndarray:
     """First triangles (indices) of the facets to keep as one quad: both fan
     triangles kept, the fourth corner within ``tolerance`` of the first
-    triangle's plane, every corner turning the same way about the normal
-    (convex), and the four corners' smoothed normals all towards the eye or
-    all away (none edge-on)."""
+    triangle's plane, every corner turning the way the first triangle winds
+    about the normal (convex; ``wound``: :func:`occluders`), and the four
+    corners' smoothed normals all towards the eye or all away (none edge-on)."""
     if k != 4 or len(owner) < 2:
         return np.zeros(0, np.int64)
     first = np.flatnonzero((owner[1:] == owner[:-1]) & keep[1:] & keep[:-1])
@@ -242,19 +248,23 @@ def _whole_quads(k, tri, owner, keep, normal, facing, tolerance) -> np.ndarray:
     n = _take(normal, first)
     ok = np.abs(_dot(n, corners[3] - corners[0])) <= tolerance
     side = [corners[(j + 1) % 4] - corners[j] for j in range(4)]
+    way = wound[first]
     for j in range(4):
-        ok &= _dot(_cross(side[j], side[(j + 1) % 4]), n) > 0
+        ok &= way * _dot(_cross(side[j], side[(j + 1) % 4]), n) > 0
     values = [facing[0][first], facing[1][first], facing[2][first], facing[2][second]]
     ahead = np.minimum.reduce(values) > 0
     away = np.maximum.reduce(values) < 0
     return first[ok & (ahead | away)]
 
 
-def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None) -> dict:
+def _polygons(corners, screen, normal, facing, sign, view, edges_out, wound, extra=None) -> dict:
     """The forms of convex planar polygons (``corners``: ``k`` rows ``(3, m)``, in
     order; ``screen``: their screen rows ``(2, m)``), as :class:`Occluders`
     holds them, with ``edges_out >= k`` edge forms (the ones past ``k`` always
-    met). The facing form: through the corners' ``facing`` values (a
+    met). ``wound (m,)``: 1 where the corners turn counter-clockwise about
+    ``normal``, -1 where clockwise (the normal turned against the winding):
+    each edge form is ``wound`` times ``normal x edge``, so that it points
+    inside either way. The facing form: through the corners' ``facing`` values (a
     triangle: linear in its barycentric coordinates), or the constant
     ``sign`` (a polygon facing one way throughout). ``extra``: another
     length for ``reach`` (a quad's diagonal, its triangles' longest side)."""
@@ -274,6 +284,7 @@ def _polygons(corners, screen, normal, facing, sign, view, edges_out, extra=None
         row[1] = normal[2] * e[0] - normal[0] * e[2]
         row[2] = normal[0] * e[1] - normal[1] * e[0]
         row[:3] /= np.maximum(np.sqrt(_dot(row, row)), 1e-300)
+        row[:3] *= wound
         row[3] = _dot(row, corners[j])
         inward.append(row[:3])
         offsets.append(row[3])
