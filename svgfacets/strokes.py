@@ -320,6 +320,12 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
     surface's folds). ``creases``: borders and edges whose facets' normals
     differ by more than the shape's ``crease`` angle. They are judged
     against the facets they lie on (not a smoothed surface).
+
+    A two-sided surface has no outside: its facets' windings need not agree
+    across an edge (a Moebius strip's cannot, at its welded seam, where both
+    facets run the edge the same way). There the second facet's normal is
+    turned to agree with the first's before they are compared, so that only
+    a real fold or crease counts, never a change of winding.
     """
     shape = frame.scene.shapes[index]
     facets = frame.facets
@@ -333,13 +339,15 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
     following = np.roll(vertex.reshape(n, k), -1, axis=1).reshape(-1)
     low, high = np.minimum(vertex, following)[proper], np.maximum(vertex, following)[proper]
     facet = np.repeat(np.arange(n), k)[proper]
+    forward = vertex[proper] == low                 # the facet runs the edge from its low end
     a, b = start[proper], end[proper]
     key = low * (int(high.max()) + 1 if len(high) else 1) + high
     order = np.argsort(key, kind="stable")
-    key, facet, a, b = key[order], facet[order], a[order], b[order]
+    key, facet, a, b, forward = key[order], facet[order], a[order], b[order], forward[order]
     first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     count = np.diff(np.r_[first, len(key)])
-    other = facet[np.minimum(first + 1, len(facet) - 1)]
+    second = np.minimum(first + 1, len(facet) - 1)
+    other = facet[second]
     one, two = facet[first], np.where(count >= 2, other, -1)
     mode = shape.edges
     if mode == "all":
@@ -348,6 +356,8 @@ def edge_strokes(frame, index: int, ink: str) -> _Strokes:
         border = count == 1
         paired = two >= 0
         n1, n2 = normals[one], normals[np.where(paired, two, one)]
+        if not shape.closed:                        # windings that disagree across the edge: turned to agree
+            n2 = np.where((paired & (forward[first] == forward[second]))[:, None], -n2, n2)
         if mode == "creases":
             keep = border | (paired & (np.einsum("ij,ij->i", n1, n2) < np.cos(np.radians(shape.crease))))
         else:
