@@ -7,7 +7,7 @@ pi), a torus (wound outwards and inwards) and a sphere (both ways), their
 seams in view, it prints the hidden fraction of the curve as
 ``svgfacets.sightlines.cut`` draws it (a line's default snap, 0.25 px) and
 as a ray cast at the true surface finds it (the strip as a ruled surface
-``C(u) + v D(u)``, the torus by the reference's marcher, the sphere by
+``C(u) + v D(u)``, the torus by its quartic along the ray, the sphere by
 ``P . e``), and the fraction of judged samples where they disagree (judged:
 off the curve's own contour band ``|n . e| < 0.15`` and 1.5 px from a change
 of the ray cast's answer). Then the Moebius strip's ``edges = "outline"`` and
@@ -18,7 +18,6 @@ import numpy as np
 import svgfacets as sf
 from svgfacets import sightlines
 from svgfacets.geometry import rotation
-from svgfacets.measure.reference import _Torus
 
 
 def moebius_S(u, v):
@@ -63,9 +62,21 @@ def torus_S(u, v):
     return np.stack([(1 + 0.4 * np.cos(v)) * np.cos(u), (1 + 0.4 * np.cos(v)) * np.sin(u), 0.4 * np.sin(v)], -1)
 
 
-def torus_hidden(points, rot, eye, eps):
-    tracer = _Torus(sf.torus(major_radius=1.0, minor_radius=0.4, rotate=rot), 1.4, 100.0)
-    return np.isfinite(tracer.hit(points, np.asarray(eye, float), eps))
+def torus_hidden(points, rot, eye, eps, big=1.0, small=0.4):
+    """The torus's quartic along ``P + s e`` (local frame): a real root beyond ``eps``
+    (the eigenvalues of its companion matrix)."""
+    turn = rotation(rot)
+    p, e = points @ turn, np.asarray(eye, float) @ turn
+    b = p @ e
+    c = np.einsum("ij,ij->i", p, p) + big ** 2 - small ** 2
+    a3, a2 = 4 * b, 4 * b * b + 2 * c - 4 * big ** 2 * (e[0] ** 2 + e[1] ** 2)
+    a1 = 4 * b * c - 8 * big ** 2 * (p[:, 0] * e[0] + p[:, 1] * e[1])
+    a0 = c * c - 4 * big ** 2 * (p[:, 0] ** 2 + p[:, 1] ** 2)
+    companion = np.zeros((len(p), 4, 4))
+    companion[:, 0] = -np.stack([a3, a2, a1, a0], axis=1)
+    companion[:, [1, 2, 3], [0, 1, 2]] = 1.0
+    roots = np.linalg.eigvals(companion)
+    return np.any((np.abs(roots.imag) < 1e-7) & (roots.real > eps), axis=1)
 
 
 def sphere_S(u, v):
@@ -122,7 +133,7 @@ def seam_edges(strip, mode):
     shape = replace(strip, edges=mode)
     frame = sf.prepare(sf.Scene([shape], canvas=sf.Canvas(width=400, height=300)))
     ends = edge_strokes(frame, 0, "#000000").points.reshape(-1, 2, 3)
-    seam = shape._points[0][0] @ rotation(shape.rotate).T
+    seam = moebius_S(np.full(7, shape.u[0]), np.linspace(-0.8, 0.8, 7)) @ rotation(shape.rotate).T
     on = np.linalg.norm(ends[:, :, None] - seam[None, None], axis=-1).min(axis=2) < 1e-9
     return len(ends), int(np.all(on, axis=1).sum())
 

@@ -293,17 +293,12 @@ def check_outline(shape, true_outline, chord, mode="outline"):
     return frame, ends
 
 
-def grid_of(shape):
-    """The shape's welded vertex grid ``(m, n, 3)``, before its rotation."""
-    return shape._points[0]
-
-
 @pytest.mark.parametrize("start", [0.0, np.pi], ids=["from 0", "from pi"])
 def test_a_moebius_strip_outline_is_its_border_and_folds_not_its_seam(start):
     strip = sf.parametric(**STRIP, u=(start, start + 2 * np.pi), rotate=TILT)
     frame, ends = check_outline(strip, strip_outline, (1 + HALF / 2) * (1 - np.cos(2 * np.pi / 72)))
     turn = rotation(TILT)
-    seam = grid_of(strip)[0] @ turn.T            # the welded row: u = start and start + 2 pi
+    seam = strip_point(start, np.linspace(-HALF, HALF, 7)) @ turn.T      # the welded row: u = start (+ 2 pi)
     if screen_distances(frame, seam[1:-1], strip_outline(turn, frame.view.eye)).min() > 2.0:   # no fold near it
         on_seam = np.linalg.norm(ends[:, :, None] - seam[None, None], axis=-1).min(axis=2) < 1e-9
         assert not np.all(on_seam, axis=1).any(), "an edge along the seam"
