@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import svg, translucency
+from . import paint, svg, translucency
 from .colorbar import colorbar
 from .colors import css_color
 from .frame import Frame, prepare
@@ -43,33 +43,40 @@ def render(scene, path=None, *, stats: Stats | None = None, scale: float = 1.0) 
     """Render ``scene`` to SVG text; write it to ``path`` (.svg, .png, .pdf) if given.
 
     ``scale``: raster pixels per px for a PNG. ``stats``, if given, is
-    filled in with what the render did.
+    filled in with what the render did. A PNG or PDF is painted from the
+    picture itself (:mod:`svgfacets.paint`), not from the SVG text.
 
     >>> import svgfacets
     >>> text = svgfacets.render(svgfacets.Scene([svgfacets.sphere(meridians=8, parallels=4)]))
     >>> "<path" in text
     True
     """
+    drawn = picture(scene, stats)
+    text = XML_HEADER + svg.to_svg(drawn)
+    if path is not None:
+        write_output(text, path, scale=scale, painter=lambda suffix: paint.encode(drawn, suffix, scale))
+    return text
+
+
+def picture(scene, stats: Stats | None = None) -> Picture:
+    """Everything ``scene`` shows, as the SVG writer and the painter take it: the pipeline."""
     stats = stats if stats is not None else Stats()
     frame = prepare(scene)
     translucent = translucency.translucent_shapes(frame)
     if translucent or any(s.opacity < 1 for s in scene.shapes):
-        picture = compose_translucent(frame, translucent, stats)
+        drawn = compose_translucent(frame, translucent, stats)
     else:
         shadow = shadow_layer(frame)
         arrangement = arrange(frame)
-        picture = compose(frame, arrangement, shadow, stats)
-    picture.colorbar = colorbar(frame.scene, frame.ranges)
-    if picture.overlays and (scene.marks or any(s.edges != "none" for s in scene.shapes)):
+        drawn = compose(frame, arrangement, shadow, stats)
+    drawn.colorbar = colorbar(frame.scene, frame.ranges)
+    if drawn.overlays and (scene.marks or any(s.edges != "none" for s in scene.shapes)):
         beneath, above = translucency.through(frame, overlay)
-        picture.beneath = beneath.marks, beneath.captions
+        drawn.beneath = beneath.marks, beneath.captions
     else:
         above = overlay(frame)
-    picture.marks, picture.captions = above.marks, above.captions
-    text = XML_HEADER + svg.to_svg(picture)
-    if path is not None:
-        write_output(text, path, scale=scale)
-    return text
+    drawn.marks, drawn.captions = above.marks, above.captions
+    return drawn
 
 
 XML_HEADER = '<?xml version="1.0" encoding="utf-8"?>\n'

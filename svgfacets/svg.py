@@ -186,13 +186,17 @@ def to_svg(picture: Picture) -> str:
 def _overlay(drawing, marks, captions, s: int) -> None:
     """Lines, markers and text over what is drawn so far, each with its paint as attributes."""
     if marks:
-        group = drawing.add(drawing.g(stroke_linecap="round", stroke_linejoin="round"))
+        # Solid lines get round caps of their own and dashes none (butt, the default), rather
+        # than a group's round caps that dashes override: cairosvg ignores a "butt" that
+        # overrides an inherited cap, and would round every dash.
+        group = drawing.add(drawing.g(stroke_linejoin="round"))
         for mark in marks:
             attributes = {"fill": "none", "stroke": mark.color, "stroke_width": number_text(mark.width * s)} \
                 if mark.width is not None else {"fill": mark.color}
             if mark.dash:
                 attributes["stroke_dasharray"] = " ".join(number_text(v * s) for v in mark.dash)
-                attributes["stroke_linecap"] = "butt"
+            elif mark.width is not None:
+                attributes["stroke_linecap"] = "round"
             if mark.opacity != 1.0:
                 attributes["opacity"] = number_text(mark.opacity)
             group.add(drawing.path(d=mark.d, **attributes))

@@ -94,10 +94,23 @@ def encode(svg_text: str, suffix: str, scale: float = 1.0) -> bytes:
     return cairosvg.svg2pdf(bytestring=data)
 
 
-def write_output(svg_text: str, path, scale: float = 1.0) -> Path:
-    """Write ``svg_text`` to ``path`` as SVG, PNG or PDF, atomically."""
+def write_output(svg_text: str, path, scale: float = 1.0, painter=None) -> Path:
+    """Write ``svg_text`` to ``path`` as SVG, PNG or PDF, atomically.
+
+    ``painter(suffix)``, when given, makes the PNG or PDF bytes itself (the
+    render paints its picture: :mod:`svgfacets.paint`); else cairosvg
+    converts ``svg_text``.
+    """
     target = check_output(path)
-    write_atomic(target, encode(svg_text, target.suffix.lower(), scale))
+    suffix = target.suffix.lower()
+    if painter is None or suffix == ".svg":
+        payload = encode(svg_text, suffix, scale)
+    else:
+        size = _SVG_SIZE.search(svg_text[:4096])
+        if size and suffix == ".png":
+            check_raster(float(size.group(2)), float(size.group(1)), scale)
+        payload = painter(suffix)
+    write_atomic(target, payload)
     return target
 
 

@@ -33,7 +33,7 @@ LAYERS = {
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values", "reads"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
-                 "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
+                 "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render", "paint",
                  "figures", "coloring", "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
