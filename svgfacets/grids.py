@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .meshtools import coincident, planar_convex
+from .meshtools import coincident, in_own_units, planar_convex
 
 
 def border_mask(m: int, n: int) -> np.ndarray:
@@ -129,8 +129,9 @@ def pieces(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
     # A triangle: its distinct corners in order, the last repeated.
     order = np.argsort(~first, axis=1, kind="stable")
     kept = np.take_along_axis(faces, order, axis=1)[:, [0, 1, 2, 2]]
-    # Two triangles along 0-2 or along 1-3: the one whose halves bend least.
-    c = corners[cut]
+    # Two triangles along 0-2 or along 1-3: the one whose halves bend least (in units of the cell's
+    # coordinates: products of two differences neither underflow nor overflow).
+    c = in_own_units(corners[cut], (1, 2))
     a = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), np.cross(c[:, 2] - c[:, 0], c[:, 3] - c[:, 0])
     b = np.cross(c[:, 1] - c[:, 0], c[:, 3] - c[:, 0]), np.cross(c[:, 2] - c[:, 1], c[:, 3] - c[:, 1])
     agree_a = np.einsum("ij,ij->i", *a) / np.maximum(np.linalg.norm(a[0], axis=1) * np.linalg.norm(a[1], axis=1), 1e-300)

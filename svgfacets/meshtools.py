@@ -138,9 +138,19 @@ def pieces(vertices: np.ndarray, flat: np.ndarray, lengths: np.ndarray, owners: 
     return np.concatenate(out)[keep], split
 
 
+def in_own_units(vectors: np.ndarray, axes) -> np.ndarray:
+    """``vectors`` divided by a power of two near their largest magnitude over ``axes`` (per
+    remaining index): exactly (every mantissa kept), so that products of a few of them neither
+    underflow nor overflow whatever the scale, and every test on them decides as it would at
+    scale 1. All zero stays zero."""
+    biggest = np.abs(vectors).max(axis=axes, keepdims=True)
+    _, exponent = np.frexp(np.where(biggest > 0, biggest, 1.0))
+    return np.ldexp(vectors, -exponent)
+
+
 def _frame(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Newell unit normals, and 2D coordinates in the face's plane (counter-clockwise), scaled to ~1."""
-    local = points - points.mean(axis=1, keepdims=True)
+    local = in_own_units(points - points.mean(axis=1, keepdims=True), (1, 2))
     normal = np.cross(local, np.roll(local, -1, axis=1)).sum(axis=1)
     length = np.linalg.norm(normal, axis=1)
     n = np.where(length[:, None] > 0, normal / np.where(length > 0, length, 1)[:, None], [0.0, 0.0, 1.0])
@@ -366,7 +376,9 @@ def orient(vertices, flat, lengths) -> tuple[bool, np.ndarray, int]:
         frontier = np.unique(reached)
     if np.any((parity[fa] ^ parity[fb]) != same):
         return False, flat, 0                      # non-orientable: two-sided
-    # signed volume per component, with the parities applied (a flip negates a face's share)
+    # signed volume per component, with the parities applied (a flip negates a face's share),
+    # in units of the mesh's size (products of three coordinates)
+    vertices = in_own_units(vertices, (0, 1))
     centre = vertices.mean(axis=0)
     offsets = offsets_of(lengths)
     position = np.arange(len(flat))

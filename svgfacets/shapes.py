@@ -9,6 +9,7 @@ that they equal the seed's ``(k + NN + 1) % NNN`` numbering.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, fields, replace
 from collections.abc import Callable
@@ -699,13 +700,17 @@ class Mesh(Shape):
         # Computed once per mesh: the renderer asks several times a render.
         if not self.closed or len(self._pieces) * len(self._points) > 1_000_000:
             return False
-        corners = self.corners() - np.asarray(self.center)
+        # In units of the mesh's size, a power of two: products of three
+        # coordinates neither underflow nor overflow at any scale.
+        k = -math.frexp(self.extent())[1]
+        corners = np.ldexp(self.corners() - np.asarray(self.center), k)
         normals = np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
-        points = self._points
+        points = np.ldexp(self._points, k)
         if any(self.rotate):
             points = points @ rotation(self.rotate).T
         heights = np.einsum("fd,vd->fv", normals, points) - np.einsum("fd,fd->f", normals, corners[:, 0])[:, None]
-        return bool(np.all(heights <= 1e-9 * self.extent() * np.linalg.norm(normals, axis=1)[:, None]))
+        size = math.ldexp(self.extent(), k)
+        return bool(np.all(heights <= 1e-9 * size * np.linalg.norm(normals, axis=1)[:, None]))
 
     def corners(self) -> np.ndarray:
         return place(self._points[self._pieces], self.center, self.rotate)
