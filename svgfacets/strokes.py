@@ -17,6 +17,7 @@ import numpy as np
 
 from . import colors
 from .elements import AUTO, FAINT, Axes, Label, Line, Point, nice_ticks, tick_text
+from .frame import snap
 from .geometry import unit_normals
 from .sightlines import cut, occluders, same_points
 from .svg import grouped_path_data
@@ -240,7 +241,7 @@ def _runs_data(seg, t0, t1, screen, link, units, group, count) -> list:
     points[offsets[new]] = start[new]
     points[offsets + count_ - 1] = end
     loop_starts = np.r_[offsets[new], len(points)]
-    grid = np.rint(points * units).astype(np.int64)
+    grid = snap(points, units)
     return grouped_path_data(grid, loop_starts, group[new], count, closed=False)
 
 
@@ -264,7 +265,7 @@ def _arrow_heads(s: _Strokes, seg, t0, t1, seen, screen, units) -> list:
         along = direction / length
         across = np.array([-along[1], along[0]])
         corners = np.array([tip, tip - size * along + 0.35 * size * across, tip - size * along - 0.35 * size * across])
-        grid = np.rint(corners * units).astype(np.int64)
+        grid = snap(corners, units)
         d = grouped_path_data(grid, np.array([0, 3]), np.zeros(1, np.int64), 1)[0]
         marks.append(Mark(d, s.color, None, None, 1.0 if visible or s.hidden == "show" else FAINT))
     return marks
@@ -284,7 +285,7 @@ def _point_marks(points, seen, centre, before_eye, frame, ink) -> list:
         opacity = 1.0 if shown or p.hidden == "show" else FAINT
         keys.setdefault((p.marker, _ink(p.color, ink), opacity, p.size), []).append(i)
     for (marker, color, opacity, size), members in keys.items():
-        c = np.rint(centre[members] * units).astype(np.int64)
+        c = snap(centre[members], units)
         r = max(int(round(size / 2 * units)), 1)
         if marker == "circle":
             template, values = "M%d %da%d %d 0 1 0 %d 0a%d %d 0 1 0 %d 0z", [
@@ -305,10 +306,8 @@ def _point_marks(points, seen, centre, before_eye, frame, ink) -> list:
 
 
 def _caption(lab: Label, place, frame, ink, opacity: float = 1.0) -> Caption:
-    x, y = place
-    u = frame.units
-    return Caption(int(round((x + lab.offset[0]) * u)), int(round((y + lab.offset[1]) * u)), lab.text,
-                   lab.size, _ink(lab.color, ink), lab.font, lab.anchor, opacity)
+    x, y = snap(np.asarray(place, dtype=float) + lab.offset, frame.units).tolist()
+    return Caption(x, y, lab.text, lab.size, _ink(lab.color, ink), lab.font, lab.anchor, opacity)
 
 
 def edge_strokes(frame, index: int, ink: str) -> _Strokes:
