@@ -360,23 +360,46 @@ def nice_ticks(low: float, high: float, count: int) -> np.ndarray:
 
 
 def tick_text(values: np.ndarray) -> list[str]:
-    """Tick values as short text with the decimals their spacing needs, minus as U+2212.
+    """Tick values as short text with the decimals their spacing needs, minus as U+2212;
+    in powers of ten (``2.5e\u2212201``, ``1e200``) where 10 decimals are not enough or
+    the values reach 1e15.
 
     >>> tick_text(np.array([-0.5, 0.0, 0.5]))
-    ['\u22120.5', '0', '0.5']
+    ['\u22120.5', '0.0', '0.5']
+    >>> tick_text(np.array([0.0, 2.5e-201, 5e-201]))
+    ['0', '2.5e\u2212201', '5.0e\u2212201']
     """
     if len(values) == 0:
         return []
     step = np.min(np.diff(values)) if len(values) > 1 else abs(values[0]) or 1.0
+    within = 1e-9 * max(step, 1e-300)
     decimals = 0
-    while decimals < 10 and np.any(np.abs(np.round(values, decimals) - values) > 1e-9 * max(step, 1e-300)):
+    while decimals < 10 and np.any(np.abs(np.round(values, decimals) - values) > within):
         decimals += 1
+    if np.any(np.abs(np.round(values, decimals) - values) > within) or np.abs(values).max() >= 1e15:
+        return _powers_of_ten(values, within)
     out = []
     for v in values.tolist():
         shown = f"{v:.{decimals}f}"
         if float(shown) == 0:
             shown = f"{0:.{decimals}f}"
         out.append(shown.replace("-", "\u2212"))
+    return out
+
+
+def _powers_of_ten(values: np.ndarray, within: float) -> list[str]:
+    """Values as ``m e n`` with the fewest digits of ``m`` that write each within ``within``."""
+    for digits in range(17):
+        texts = [f"{v:.{digits}e}" for v in values.tolist()]
+        if all(abs(float(t) - v) <= within for t, v in zip(texts, values.tolist())):
+            break
+    out = []
+    for t in texts:
+        mantissa, power = t.split("e")
+        if float(mantissa) == 0:
+            out.append("0")
+            continue
+        out.append(f"{mantissa}e{int(power)}".replace("-", "\u2212"))
     return out
 
 
