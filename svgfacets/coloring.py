@@ -20,11 +20,13 @@ from . import colormaps
 _HEX = np.array([f"{i:02x}" for i in range(256)])
 
 
-def color(scene, facets):
+def color(scene, facets, scale_exponent: int = 0):
     """``(palette (n,), index (n,), palettes (rows, 256, 3) uint8, ranges (shapes, 2))``.
 
     ``facets`` carry their shape, lighting index and value; ``ranges`` is
     each shape's ``[low, high]`` of colour by value (NaN for the others).
+    Corners times ``2 ** scale_exponent`` are the scene's own coordinates
+    (a normalised scene's, :func:`svgfacets.units.normalised`).
     """
     shapes, light = scene.shapes, scene.light
     palette, index = facets.palette.copy(), facets.index.copy()
@@ -36,7 +38,9 @@ def color(scene, facets):
             palette[members] = len(rows)
             rows.append(shape.palette(light)[None])
             continue
-        low, high = ranges[number] = value_range(shape, facets.value[members], facets.corners[members])
+        corners = facets.corners[members]
+        low, high = ranges[number] = value_range(shape, facets.value[members],
+                                                 np.ldexp(corners, scale_exponent) if scale_exponent else corners)
         table = colormaps.colormap(shape.colormap)
         level = colormaps.levels(facets.value[members], low, high)
         if not shape.lit:

@@ -21,8 +21,8 @@ import numpy as np
 
 from . import colors
 from .expression import as_function, evaluate_finite
-from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked, choice,
-                       number, text, vector)
+from .validate import (LENGTH, MAX_COORDINATE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked,
+                       choice, number, text, vector)
 
 #: What becomes of the parts of a line that a facet hides.
 HIDDEN = ("omit", "dashed", "faint", "show")
@@ -79,10 +79,10 @@ def _points(value, key: str) -> np.ndarray:
         raise SceneError(key, "must be a list of [x, y, z] points of numbers") from None
     if array.ndim != 2 or array.shape[1] != 3 or len(array) == 0:
         raise SceneError(key, f"must be a list of [x, y, z] points, got an array of shape {list(array.shape)}")
-    bad = ~np.isfinite(array) | (np.abs(array) > MAX_MAGNITUDE)
+    bad = ~np.isfinite(array) | (np.abs(array) > MAX_COORDINATE)
     if bad.any():
         i, j = map(int, np.argwhere(bad)[0])
-        raise SceneError(f"{key}[{i}][{j}]", f"must be a finite number within +-{MAX_MAGNITUDE:g}, "
+        raise SceneError(f"{key}[{i}][{j}]", f"must be a finite number within +-{MAX_COORDINATE:g}, "
                                              f"got {array[i, j]!r}")
     return array
 
@@ -172,6 +172,16 @@ class Line(Stroke):
         """``(n, 3)`` world points, in order."""
         return self._curve
 
+    KEY = "line"
+
+    def magnitude(self) -> float:
+        """The largest coordinate's magnitude (the scene's scale, :func:`svgfacets.units.scale_of`)."""
+        return float(np.abs(self._curve).max())
+
+    def _scaled_fields(self, k: int) -> dict:
+        """Scaled by ``2 ** k`` (:func:`svgfacets.units.scaled`), a curve becomes its samples."""
+        return {"points": np.ldexp(self._curve, k), "x": None, "y": None, "z": None}
+
 
 def _column(values, key: str, samples: int) -> np.ndarray:
     array = np.asarray(values, dtype=np.float64) if not isinstance(values, (str, bytes)) else None
@@ -210,7 +220,7 @@ class Label(Text):
     """
 
     text: str = ""
-    at: Vec3 = (0.0, 0.0, 0.0)
+    at: Annotated[Vec3, LENGTH] = (0.0, 0.0, 0.0)
     offset: Vec2 = (0.0, 0.0)
     anchor: Literal[ANCHORS] = "start"
     always: bool = False
@@ -223,12 +233,17 @@ class Label(Text):
         _set(self, "anchor", choice(self.anchor, "anchor", ANCHORS))
         boolean(self.always, "always")
 
+    KEY = "label"
+
+    def magnitude(self) -> float:
+        return max(map(abs, self.at))
+
 
 @dataclass(frozen=True)
 class Point:
     """A marker at ``at``: ``size`` px across, with an optional label beside it."""
 
-    at: Vec3 = (0.0, 0.0, 0.0)
+    at: Annotated[Vec3, LENGTH] = (0.0, 0.0, 0.0)
     size: Px = 5.0
     color: LineColor = AUTO
     marker: Literal[MARKERS] = "circle"
@@ -243,6 +258,11 @@ class Point:
         if self.label is not None:
             _set(self, "label", text(self.label, "label"))
         _set(self, "hidden", choice(self.hidden, "hidden", HIDDEN))
+
+    KEY = "point"
+
+    def magnitude(self) -> float:
+        return max(map(abs, self.at))
 
 
 @dataclass(frozen=True)
@@ -259,9 +279,9 @@ class Axes(Stroke):
     """
 
     style: Literal[AXES_STYLES] = "arrows"
-    origin: Vec3 = (0.0, 0.0, 0.0)
-    length: Annotated[float, Bounds(0, low_open=True)] | None = None
-    range: tuple[Vec2, Vec2, Vec2] | None = None
+    origin: Annotated[Vec3, LENGTH] = (0.0, 0.0, 0.0)
+    length: Annotated[float, Bounds(0, low_open=True), LENGTH] | None = None
+    range: Annotated[tuple[Vec2, Vec2, Vec2], LENGTH] | None = None
     ticks: Annotated[int, Bounds(0, 50)] | tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]] = 5
     labels: tuple[str, str, str] = ("x", "y", "z")
     size: Px = 12.0
@@ -272,13 +292,13 @@ class Axes(Stroke):
         _set(self, "style", choice(self.style, "style", AXES_STYLES))
         _set(self, "origin", checked(self, "origin"))
         if self.length is not None:
-            _set(self, "length", number(self.length, "length", low=0, low_open=True))
+            _set(self, "length", number(self.length, "length", low=0, low_open=True, magnitude=MAX_COORDINATE))
         if self.range is not None:
             if isinstance(self.range, (str, bytes)) or not hasattr(self.range, "__len__") or len(self.range) != 3:
                 raise SceneError("range", "must be [[x0, x1], [y0, y1], [z0, z1]]")
             spans = []
             for i, span in enumerate(self.range):
-                low, high = vector(span, f"range[{i}]", 2)
+                low, high = vector(span, f"range[{i}]", 2, magnitude=MAX_COORDINATE)
                 if not high > low:
                     raise SceneError(f"range[{i}]", f"must be [low, high] with high > low, got [{low}, {high}]")
                 spans.append((low, high))
@@ -286,7 +306,7 @@ class Axes(Stroke):
         if isinstance(self.ticks, (int, float)) and not isinstance(self.ticks, bool):
             _set(self, "ticks", int(number(self.ticks, "ticks", low=0, high=50, integer=True)))
         elif isinstance(self.ticks, (list, tuple)) and len(self.ticks) == 3:
-            _set(self, "ticks", tuple(tuple(number(v, f"ticks[{i}][{j}]") for j, v in enumerate(
+            _set(self, "ticks", tuple(tuple(number(v, f"ticks[{i}][{j}]", magnitude=MAX_COORDINATE) for j, v in enumerate(
                 _list(axis, f"ticks[{i}]"))) for i, axis in enumerate(self.ticks)))
         else:
             raise SceneError("ticks", f"must be a number of ticks (0 to 50) or three lists of values, got {self.ticks!r}")
@@ -296,6 +316,19 @@ class Axes(Stroke):
         _set(self, "size", number(self.size, "size", low=0, low_open=True, high=10_000))
         _set(self, "font", _font(self.font, "font"))
 
+    KEY = "axes"
+
+    def magnitude(self) -> float:
+        numbers = [*self.origin, self.length or 0.0, *(np.ravel(self.range) if self.range is not None else ())]
+        if isinstance(self.ticks, tuple):
+            numbers += [v for axis in self.ticks for v in axis]
+        return float(np.abs(numbers).max())
+
+    def _scaled_fields(self, k: int) -> dict:
+        """Explicit ticks are places along the axes (their text stays the scene's numbers:
+        :func:`svgfacets.strokes.axes_marks`)."""
+        return {"ticks": tuple(tuple(math.ldexp(v, k) for v in axis) for axis in self.ticks)} \
+            if isinstance(self.ticks, tuple) else {}
 
     def reach(self, corners: np.ndarray) -> float:
         """The arrows' length: ``length``, else 1.25 times the farthest corner from the origin (per axis)."""

@@ -75,18 +75,23 @@ def empty(corners: int = 4) -> Facets:
                   np.zeros(0, np.int64), np.zeros(0, bool), np.zeros(0, np.int64), np.zeros(0))
 
 
-def tessellate(shapes, size: float) -> tuple[Facets, int]:
+def tessellate(shapes, size: float, scale_exponent: int = 0) -> tuple[Facets, int]:
     """All shapes' facets in one batch, less those of zero area (no normal).
 
     ``size`` is the scene's size: a facet of area below
     ``(RELATIVE_TOLERANCE * size) ** 2`` counts as zero. Returns the facets
-    (normals as made, ramp index 0) and how many were dropped.
+    (normals as made, ramp index 0) and how many were dropped. The values of
+    colour by x, y or z are the coordinates times ``2 ** scale_exponent``:
+    the scene's own numbers, when the shapes are those of a normalised
+    scene (:func:`svgfacets.units.normalised`).
     """
     corners, owners, values = [], [], []
     for number, shape in enumerate(shapes):
         try:
             made = np.asarray(shape.corners(), dtype=np.float64)
             value = shape.facet_values(made)
+            if value is not None and scale_exponent and shape.color_by in ("x", "y", "z"):
+                value = np.ldexp(value, scale_exponent)
         except SceneError as error:           # e.g. an expression that gives NaN
             raise error.within(f"shape[{number}]") from None
         corners.append(made)

@@ -1,14 +1,17 @@
 """``prepare(scene) -> Frame``: everything the stages need, derived from the scene once.
 
-A frame holds the tessellated facets with their normals (two-sided ones
-turned towards the eye) and ramp indices, in view space (the world itself
-for a parallel camera; warped, after clipping at the near plane, for a
-perspective one: :mod:`svgfacets.projection`) and in the world (for
-the cast shadow), the ground in view space, the fitted view, the SVG's
-integer coordinate units per px, the scene's size (for tolerances), the
-colour tables and whether the scene is one closed convex shape. Every stage
-after it takes the frame (or plain arrays), never the scene alone, so no
-value is derived twice.
+The scene is first brought to a scale near 1 by a power of two
+(:func:`svgfacets.units.normalised`; a scene of ordinary scale is left as
+it is), so that nothing computed from it underflows or overflows, at any
+scale; ``scale_exponent`` says by which. A frame holds the tessellated
+facets with their normals (two-sided ones turned towards the eye) and ramp
+indices, in view space (the world itself for a parallel camera; warped,
+after clipping at the near plane, for a perspective one:
+:mod:`svgfacets.projection`) and in the world (for the cast shadow), the
+ground in view space, the fitted view, the SVG's integer coordinate units
+per px, the scene's size (for tolerances), the colour tables and whether
+the scene is one closed convex shape. Every stage after it takes the frame
+(or plain arrays), never the scene alone, so no value is derived twice.
 
 >>> import svgfacets
 >>> frame = svgfacets.prepare(svgfacets.Scene([svgfacets.sphere(meridians=8, parallels=4)]))
@@ -27,7 +30,7 @@ from .facets import Facets, tessellate
 from .geometry import RELATIVE_TOLERANCE, unit_normals
 from .lighting import clamped, shade
 from .projection import View, fit_view
-from . import tolerance
+from . import tolerance, units
 
 #: Screen coordinates are clamped to this many px around the canvas before
 #: they become integers (far beyond any canvas; no int64 overflow).
@@ -41,7 +44,8 @@ class Frame:
     Attributes
     ----------
     scene : Scene
-        The scene with its tolerances resolved into step counts.
+        The scene with its tolerances resolved into step counts, every
+        number in scene units times ``2 ** -scale_exponent``.
     facets : Facets
         Every facet of nonzero area, normals towards the side seen, shaded,
         in view space (``view.warp``): what the stages order and draw.
@@ -76,6 +80,12 @@ class Frame:
         Perspective: facets with no part (of nonzero area) in front of the near plane.
     ranges : (shapes, 2) float
         Each shape's ``[low, high]`` of colour by value (NaN for the others).
+    scale_exponent : int
+        ``k``: every number in scene units was divided by ``2 ** k``
+        (:func:`svgfacets.units.normalised`; 0 for a scene of ordinary scale).
+        Whatever the frame shows as the scene's own numbers (the values of
+        colour by x, y or z, the axes' tick labels) is multiplied back by it
+        (:meth:`in_scene_units`).
     """
 
     scene: object
@@ -93,11 +103,16 @@ class Frame:
     dropped: int
     clipped: int = 0
     ranges: np.ndarray | None = None
+    scale_exponent: int = 0
 
     @property
     def tolerance(self) -> float:
         """The scene-relative tolerance of side-of-plane and zero tests."""
         return RELATIVE_TOLERANCE * self.size
+
+    def in_scene_units(self, values):
+        """Coordinates of the frame ``values`` (an array or a number) as the scene gave them."""
+        return np.ldexp(values, self.scale_exponent) if self.scale_exponent else values
 
     def to_units(self, points: np.ndarray) -> np.ndarray:
         """View-space points ``(..., 3)`` -> integer SVG coordinates ``(..., 2)``."""
@@ -108,17 +123,18 @@ def prepare(scene) -> Frame:
     """Resolve tolerances, tessellate, fit the view, turn two-sided facets
     towards the eye, shade, and bring the facets into view space: the
     :class:`Frame` every stage draws from."""
-    scene = tolerance.resolve(scene)
+    scene, k = units.normalised(scene)
+    scene = tolerance.resolve(scene, k)
     size = max([s.extent() for s in scene.shapes], default=1.0)
-    world, dropped = tessellate(scene.shapes, size)
-    view = fit_view(scene, world.corners)
+    world, dropped = tessellate(scene.shapes, size, k)
+    view = fit_view(scene, world.corners, k)
     # An open surface is seen from both sides: shade the side facing the eye.
     away = world.two_sided & (view.facing(world.normal, world.corners) < 0)
     normal = np.where(away[:, None], -world.normal, world.normal)
     # Each shape's rule for facets turned away from the light (unlit = "auto").
     clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[world.shape]
     world = world.replace(normal=normal, index=shade(normal, scene.light, view.eye_directions(world.corners), clamp))
-    palette, index, palettes, ranges = color(scene, world)
+    palette, index, palettes, ranges = color(scene, world, k)
     world = world.replace(palette=palette, index=index)
     facets = in_view(world, away, view, size)
     ground = None
@@ -133,7 +149,7 @@ def prepare(scene) -> Frame:
         wire=np.array([s.style == "wireframe" for s in shapes], dtype=bool),
         convex=len(shapes) == 1 and shapes[0].convex and shapes[0].closed,
         made=len(world) + dropped, dropped=dropped, clipped=len(world) - len(facets),
-        ranges=ranges)
+        ranges=ranges, scale_exponent=k)
 
 
 def in_view(world: Facets, away: np.ndarray, view: View, size: float) -> Facets:

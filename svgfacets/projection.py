@@ -60,6 +60,7 @@ the light (:mod:`svgfacets.shadow`) and only then brought into view space.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -280,7 +281,7 @@ def _fit(points, right, up, zoom, origin, width, height, margin):
 
 
 def perspective_view(alpha: float, azimuth: float, zoom, origin, target, distance, points: np.ndarray,
-                     width: float, height: float, margin: float) -> View:
+                     width: float, height: float, margin: float, scale_exponent: int = 0) -> View:
     """Resolve a perspective camera.
 
     ``target`` defaults to the centre of the box around ``points``;
@@ -290,7 +291,8 @@ def perspective_view(alpha: float, azimuth: float, zoom, origin, target, distanc
     on the warped points. A fitted zoom needs every point in front of the
     near plane; with ``zoom`` given the eye may stand inside the scene (what
     lies behind the near plane is clipped) and the target lands at the
-    canvas's centre unless ``origin`` is given.
+    canvas's centre unless ``origin`` is given. An error gives lengths times
+    ``2 ** scale_exponent``: the scene's own (:func:`svgfacets.units.normalised`).
     """
     eye, right, up = basis(alpha, azimuth)
     points = points if len(points) else np.zeros((1, 3))
@@ -305,6 +307,7 @@ def perspective_view(alpha: float, azimuth: float, zoom, origin, target, distanc
     inside = reach > distance - probe.near
     if inside and zoom is None:
         least = reach / (1 - NEAR)            # the near plane stays NEAR * distance in front of the eye
+        least, reach, distance = (math.ldexp(v, scale_exponent) for v in (least, reach, distance))
         raise SceneError("camera.distance", (
             f"must be more than {least * (1 + 1e-6):.6g} for the zoom to be fitted: the scene reaches "
             f"{reach:.6g} from the target towards the eye, and the near plane lies a hundredth of the "
@@ -323,15 +326,16 @@ def perspective_view(alpha: float, azimuth: float, zoom, origin, target, distanc
     return View(eye, right, up, float(zoom), (float(place[0]), float(place[1])), target, float(distance))
 
 
-def fit_view(scene, corners: np.ndarray) -> View:
+def fit_view(scene, corners: np.ndarray, scale_exponent: int = 0) -> View:
     """The scene's camera, fitted to ``corners (n, k, 3)`` and the ground
-    unless ``zoom``/``origin`` (and, in perspective, ``target``/``distance``) are given."""
+    unless ``zoom``/``origin`` (and, in perspective, ``target``/``distance``) are given.
+    ``scale_exponent``: that of a normalised scene, for the lengths an error gives."""
     points = [corners.reshape(-1, 3), mark_points(scene.marks, corners.reshape(-1, 3))]
     if scene.ground is not None:
         points.append(scene.ground.polygon())
     c, canvas = scene.camera, scene.canvas
     if c.projection == "perspective":
         return perspective_view(c.alpha, c.azimuth, c.zoom, c.origin, c.target, c.distance,
-                                np.concatenate(points), canvas.width, canvas.height, canvas.margin)
+                                np.concatenate(points), canvas.width, canvas.height, canvas.margin, scale_exponent)
     return view(c.alpha, c.azimuth, c.zoom, c.origin, np.concatenate(points),
                 canvas.width, canvas.height, canvas.margin)

@@ -20,8 +20,9 @@ from .elements import ELEMENTS, Axes, Label, Line, Point
 from .geometry import rotation
 from .shapes import KINDS, Mesh, Shape, Sphere, make
 from .colors import Color
-from .validate import (Bounds, BudgetError, Meaning, SceneError, Vec2, Vec3, boolean, check_budget, checked,
-                       choice, environment_budget, number, text, unknown_keys, vector)
+from .validate import (LENGTH, MAX_COORDINATE, PER_LENGTH, Bounds, BudgetError, Meaning, SceneError, Vec2, Vec3,
+                       boolean, check_budget, checked, choice, environment_budget, number, text, unknown_keys,
+                       vector)
 
 SEED_GROUND = ((2.0, 3.0), (-2.0, 3.0), (-2.0, -2.0), (2.0, -2.0))
 
@@ -97,12 +98,12 @@ class Camera:
 
     alpha: Annotated[float, Bounds(-90, 90)] = 45.0
     azimuth: Annotated[float, Bounds(-360, 720)] = 225.0
-    zoom: Annotated[float, Bounds(0, low_open=True)] | None = None
+    zoom: Annotated[float, Bounds(0, low_open=True), PER_LENGTH] | None = None
     origin: Vec2 | None = None
     projection: Literal[PROJECTIONS] = "parallel"
     distance: Annotated[float, Bounds(0, low_open=True), Meaning(
-        "perspective only: from the target to the eye, in scene units")] | None = None
-    target: Annotated[Vec3, Meaning("perspective only: the point looked at")] | None = None
+        "perspective only: from the target to the eye, in scene units"), LENGTH] | None = None
+    target: Annotated[Vec3, Meaning("perspective only: the point looked at"), LENGTH] | None = None
 
     def __post_init__(self):
         _set(self, "alpha", checked(self, "alpha"))
@@ -159,8 +160,8 @@ class Light:
 class Ground:
     """A horizontal polygon at height ``z`` that receives the cast shadow."""
 
-    z: float = -1.0
-    corners: tuple[Vec2, ...] = SEED_GROUND
+    z: Annotated[float, LENGTH] = -1.0
+    corners: Annotated[tuple[Vec2, ...], LENGTH] = SEED_GROUND
     color: Color = "#00a000"
     shadow_color: Color = "#004000"
     shadow: bool = True
@@ -170,7 +171,8 @@ class Ground:
         if (isinstance(self.corners, (str, bytes, dict)) or not hasattr(self.corners, "__len__")
                 or len(self.corners) < 3):
             raise SceneError("corners", "must be a list of at least 3 [x, y] points")
-        _set(self, "corners", tuple(vector(c, f"corners[{i}]", 2) for i, c in enumerate(self.corners)))
+        _set(self, "corners", tuple(vector(c, f"corners[{i}]", 2, magnitude=MAX_COORDINATE)
+                                    for i, c in enumerate(self.corners)))
         colors.parse_color(self.color, "color")
         colors.parse_color(self.shadow_color, "shadow_color")
         boolean(self.shadow, "shadow")
@@ -250,7 +252,8 @@ class Colorbar:
         if self.size is not None:
             _set(self, "size", checked(self, "size"))
         if isinstance(self.ticks, (list, tuple)):
-            _set(self, "ticks", tuple(number(v, f"ticks[{i}]") for i, v in enumerate(self.ticks)))
+            _set(self, "ticks", tuple(number(v, f"ticks[{i}]", magnitude=MAX_COORDINATE)     # x, y or z values too
+                                      for i, v in enumerate(self.ticks)))
         else:
             _set(self, "ticks", number(self.ticks, "ticks", integer=True, low=0, high=50))
         _set(self, "label", text(self.label, "label"))

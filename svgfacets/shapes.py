@@ -24,11 +24,22 @@ from .colors import Color, Ramp
 from .elements import AUTO, HIDDEN, LineColor, Px
 from .expression import as_function, evaluate_finite
 from .geometry import RELATIVE_TOLERANCE, place, rotation
-from .validate import (MAX_MAGNITUDE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean, check_budget,
-                       checked, choice, number, unknown_keys, vector)
+from .validate import (LENGTH, MAX_COORDINATE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean,
+                       check_budget, checked, choice, number, unknown_keys, vector)
 
-#: A length or size that must be > 0.
+#: A number that must be > 0 (px: tolerances).
 Positive = Annotated[float, Bounds(0, low_open=True)]
+#: A length in scene units that must be > 0, or >= 0 (:data:`svgfacets.validate.LENGTH`).
+PositiveLength = Annotated[float, Bounds(0, low_open=True), LENGTH]
+Length = Annotated[float, Bounds(0), LENGTH]
+#: A point or a list of points in scene units.
+Point3 = Annotated[Vec3, LENGTH]
+
+#: How far from the origin a shape may lie, in units of its own size
+#: (:meth:`Shape.extent`): farther, the float's 16 digits keep fewer than 4
+#: for the shape itself. (For a shape of size 1, the bound of 1e12 on every
+#: number that scenes always had.)
+REACH = 1e12
 
 STYLES = ("shaded", "wireframe")
 
@@ -65,7 +76,7 @@ class Shape:
     group over what lies behind it (:mod:`svgfacets.translucency`).
     """
 
-    center: Vec3 = (0.0, 0.0, 0.0)
+    center: Point3 = (0.0, 0.0, 0.0)
     ramp: Ramp = "red"
     style: Literal[STYLES] = "shaded"
     rotate: Vec3 = (0.0, 0.0, 0.0)
@@ -97,7 +108,8 @@ class Shape:
         return self
 
     def _check_common(self):
-        self._set("center", checked(self, "center"))
+        # Its magnitude is checked by _check_place, against the shape's size.
+        self._set("center", vector(self.center, "center", 3, magnitude=float("inf")))
         self._set("rotate", checked(self, "rotate"))
         self._set("style", choice(self.style, "style", STYLES))
         self._set("edges", choice(self.edges, "edges", EDGES))
@@ -123,7 +135,7 @@ class Shape:
         self._set("colormap", colormap)
         colormaps.colormap(colormap)        # validates
         if self.range is not None:
-            low, high = vector(self.range, "range", 2)
+            low, high = vector(self.range, "range", 2, magnitude=MAX_COORDINATE)      # x, y or z values too
             if not high > low:
                 raise SceneError("range", f"must be [low, high] with low < high, got [{low:g}, {high:g}]")
             self._set("range", (low, high))
@@ -146,6 +158,27 @@ class Shape:
         array = value_data.as_values(self.values, "values", holes=self.value_holes)
         self._set("_values", array)
         self._set("values", tuple(array.tolist()) if array.ndim == 1 else tuple(map(tuple, array.tolist())))
+
+    def _check_place(self):
+        """The centre's magnitude, once the shape's own fields are checked: within
+        :data:`REACH` times the shape's size (:meth:`extent`), and
+        :data:`~svgfacets.validate.MAX_COORDINATE`."""
+        size = self.extent()
+        bound = min(MAX_COORDINATE, REACH * size)
+        for i, value in enumerate(self.center):
+            if abs(value) <= bound:
+                continue
+            if bound == MAX_COORDINATE:
+                raise SceneError(f"center[{i}]", f"must lie between -{bound:g} and {bound:g} "
+                                                 f"(beyond, the picture loses its precision), got {value:g}")
+            raise SceneError(f"center[{i}]", f"must lie between -{bound:g} and {bound:g}, {REACH:g} times the "
+                                             f"shape's size ({size:g}): farther from the origin, the shape loses "
+                                             f"its precision, got {value:g}")
+
+    def _scaled_fields(self, k: int) -> dict:
+        """The fields not marked in scene units that change when the shape is scaled by ``2 ** k``
+        (:func:`svgfacets.units.scaled`): its formulas."""
+        return {}
 
     def vertex_count(self) -> int | None:
         """How many vertices ``values`` may give one value each (``None``: values per facet only)."""
@@ -232,7 +265,7 @@ class Sphere(Shape):
     polar triangles are as tall as half a band.
     """
 
-    radius: Positive = 1.0
+    radius: PositiveLength = 1.0
     meridians: Annotated[int, Bounds(3)] = 150
     parallels: Annotated[int, Bounds(1)] = 150
     cap: Annotated[float, Bounds(0, 45)] | None = None
@@ -244,6 +277,7 @@ class Sphere(Shape):
         check_budget("meridians", self.facet_count())
         if self.cap is not None:
             self._set("cap", checked(self, "cap"))
+        self._check_place()
 
     def facet_count(self) -> int:
         return self.meridians * (self.parallels + 2)
@@ -302,8 +336,8 @@ class Torus(Shape):
     the facet planar, being an isosceles trapezoid).
     """
 
-    major_radius: Positive = 1.0
-    minor_radius: Positive = 0.4
+    major_radius: PositiveLength = 1.0
+    minor_radius: PositiveLength = 0.4
     steps: Annotated[tuple[int, int], Bounds(3)] = (96, 48)
 
     closed = True
@@ -314,6 +348,7 @@ class Torus(Shape):
         for name in ("major_radius", "minor_radius", "steps"):
             self._set(name, checked(self, name))
         check_budget("steps", self.facet_count())
+        self._check_place()
 
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
@@ -411,7 +446,7 @@ def turn(profile, steps: int) -> np.ndarray:
 def _profile(value, key: str) -> np.ndarray:
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) < 2:
         raise SceneError(key, "must be a list of at least 2 [radius, z] points")
-    points = np.array([vector(p, f"{key}[{i}]", 2) for i, p in enumerate(value)])
+    points = np.array([vector(p, f"{key}[{i}]", 2, magnitude=MAX_COORDINATE) for i, p in enumerate(value)])
     if np.any(points[:, 0] < 0):
         raise SceneError(key, "radii must be >= 0")
     return points
@@ -425,7 +460,7 @@ class Revolve(Shape):
     otherwise open and two-sided: the side facing the eye is shaded.
     """
 
-    profile: tuple[Vec2, ...] = ((1.0, 0.0), (1.0, 1.0))
+    profile: Annotated[tuple[Vec2, ...], LENGTH] = ((1.0, 0.0), (1.0, 1.0))
     steps: Annotated[int, Bounds(3)] = 48
 
     convex = False
@@ -435,6 +470,7 @@ class Revolve(Shape):
         self._set("profile", tuple(map(tuple, _profile(self.profile, "profile").tolist())))
         self._set("steps", checked(self, "steps"))
         check_budget("steps", self.facet_count())
+        self._check_place()
 
     @property
     def closed(self) -> bool:
@@ -461,9 +497,9 @@ class Lampshade(Shape):
     them), or ``[around, along]`` for a finer grid.
     """
 
-    bottom_radius: Positive = 1.0
-    top_radius: Annotated[float, Bounds(0)] = 0.5
-    height: Positive = 1.0
+    bottom_radius: PositiveLength = 1.0
+    top_radius: Length = 0.5
+    height: PositiveLength = 1.0
     steps: int | tuple[int, int] = 48
     lid: bool = False
 
@@ -483,6 +519,7 @@ class Lampshade(Shape):
         self._set("steps", steps)
         boolean(self.lid, "lid")
         check_budget("steps", self.facet_count())
+        self._check_place()
 
     def facet_count(self) -> int:
         return self.steps[0] * (self.steps[1] + (1 if self.lid else 0))
@@ -525,7 +562,7 @@ class Pyramids(Shape):
     without it the ramp shades them like any shape.
     """
 
-    length: Positive = 1.0
+    length: PositiveLength = 1.0
     level: Annotated[int, Bounds(0, 10)] = 2
     colors: tuple[Color, Color] | None = None
 
@@ -543,6 +580,7 @@ class Pyramids(Shape):
                 colors.parse_color(c, f"colors[{i}]")
             self._set("colors", tuple(self.colors))
         check_budget("level", self.facet_count())
+        self._check_place()
 
     def facet_count(self) -> int:
         return 4 * 4 ** self.level
@@ -582,11 +620,12 @@ class Pyramids(Shape):
 class Box(Shape):
     """A rectangular box of ``size = [sx, sy, sz]`` centred on ``center``."""
 
-    size: Annotated[Vec3, Bounds(0, low_open=True)] = (1.0, 1.0, 1.0)
+    size: Annotated[Vec3, Bounds(0, low_open=True), LENGTH] = (1.0, 1.0, 1.0)
 
     def __post_init__(self):
         self._check_common()
         self._set("size", checked(self, "size"))
+        self._check_place()
 
     def facet_count(self) -> int:
         return 6
@@ -624,7 +663,7 @@ class Mesh(Shape):
     vertex lies behind every face's plane is convex and needs no order.
     """
 
-    vertices: tuple[Vec3, ...] | np.ndarray = ()
+    vertices: Annotated[tuple[Vec3, ...], LENGTH] | np.ndarray = ()
     faces: tuple[tuple[int, ...], ...] | np.ndarray = ()
     closed: bool | Literal["auto"] = True
 
@@ -642,8 +681,11 @@ class Mesh(Shape):
             raise SceneError("vertices", "must be a list of at least 3 [x, y, z] points")
         if not np.all(np.isfinite(vertices)):
             raise SceneError("vertices", "must be finite numbers")
-        if np.abs(vertices).max() > MAX_MAGNITUDE:
-            raise SceneError("vertices", f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}")
+        if np.abs(vertices).max() > MAX_COORDINATE:
+            raise SceneError("vertices", f"must lie between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g}")
+        if np.ptp(vertices, axis=0).max() == 0:
+            raise SceneError("vertices", f"all lie at {_show(vertices[0].tolist())}: a mesh needs vertices at "
+                                         "different places (numbers that differ in their first 16 digits)")
         flat, lengths = meshtools.parse_faces(self.faces, len(vertices))
         if not (isinstance(self.closed, bool) or self.closed == "auto"):
             raise SceneError("closed", f"must be true, false or \"auto\", got {self.closed!r}")
@@ -670,6 +712,7 @@ class Mesh(Shape):
         self._set("_piece_face", owner)
         self._set("split_faces", split)
         self._set("flipped_faces", flipped)
+        self._check_place()
 
     def facet_count(self) -> int:
         return len(self._pieces)
@@ -788,6 +831,31 @@ def _heights(function, key, variables, arrays):
 
 
 @dataclass(frozen=True)
+class Rescaled:
+    """The formula of a shape scaled by ``2 ** k`` (:func:`svgfacets.units.scaled`):
+    ``2 ** k * f(...)``, with the variables that are lengths (``lengths``: a
+    surface's x and y, not a parametric surface's u and v) divided by
+    ``2 ** k`` first, so that ``f`` sees the numbers it was written for
+    (and an error names them). It is called as any function a shape is
+    given: the arrays positionally, in the order of ``variables``, then the
+    parameters, which ``f`` already holds."""
+
+    function: Callable
+    variables: tuple
+    lengths: tuple
+    k: int
+    key: str
+
+    def __call__(self, *arrays, **params):
+        given = {name: np.ldexp(a, -self.k) if name in self.lengths else a for name, a in zip(self.variables, arrays)}
+        return np.ldexp(evaluate_finite(self.function, self.key, **given), self.k)
+
+
+def _rescaled(shape, name: str, variables: tuple, lengths: tuple, k: int) -> Rescaled:
+    return Rescaled(as_function(getattr(shape, name), variables, shape.params, name), variables, lengths, k, name)
+
+
+@dataclass(frozen=True)
 class Surface(Shape):
     """A height field ``z = f(x, y)`` over a rectangle, two-sided.
 
@@ -797,8 +865,8 @@ class Surface(Shape):
     """
 
     z: Formula | Callable = SEED_SURFACE
-    x: Vec2 = (-2.0, 2.0)
-    y: Vec2 = (-2.0, 2.0)
+    x: Annotated[Vec2, LENGTH] = (-2.0, 2.0)
+    y: Annotated[Vec2, LENGTH] = (-2.0, 2.0)
     resolution: Annotated[tuple[int, int], Bounds(1)] = (60, 60)
     params: dict[str, float] | None = None
 
@@ -808,7 +876,7 @@ class Surface(Shape):
     def __post_init__(self):
         self._check_common()
         for name in ("x", "y"):
-            low, high = vector(getattr(self, name), name, 2)
+            low, high = vector(getattr(self, name), name, 2, magnitude=MAX_COORDINATE)
             if not high > low:
                 raise SceneError(name, f"must be [min, max] with max > min, got [{low}, {high}]")
             self._set(name, (low, high))
@@ -819,6 +887,10 @@ class Surface(Shape):
             raise SceneError("z", 'must be a formula of x and y or a function; heights from data are kind = "grid" '
                                   '(svgfacets.grid, or svgfacets.surface with an array z)')
         _function(self.z, ("x", "y"), self.params, "z")      # refuse a bad expression now
+        self._check_place()
+
+    def _scaled_fields(self, k):
+        return {"z": _rescaled(self, "z", ("x", "y"), ("x", "y"), k)}
 
     def facet_count(self) -> int:
         return self.resolution[0] * self.resolution[1]
@@ -880,7 +952,7 @@ class Revolution(Shape):
     disc of ``radius``; ``steps = [around, along]``; two-sided."""
 
     z: Formula | Callable = "exp(-r*r) * cos(0.5*r*r)"
-    radius: Positive = 2.0
+    radius: PositiveLength = 2.0
     steps: tuple[Annotated[int, Bounds(3)], Annotated[int, Bounds(1)]] = (96, 40)     # [around, along]
     params: dict[str, float] | None = None
 
@@ -894,6 +966,10 @@ class Revolution(Shape):
         self._set("params", _params(self.params or {}))
         check_budget("steps", self.facet_count())
         _function(self.z, ("r",), self.params, "z")
+        self._check_place()
+
+    def _scaled_fields(self, k):
+        return {"z": _rescaled(self, "z", ("r",), ("r",), k)}
 
     def facet_count(self) -> int:
         return self.steps[0] * self.steps[1]
@@ -960,10 +1036,10 @@ def _table(value, key: str) -> np.ndarray:
     if infinite.any():
         i, j = np.argwhere(infinite)[0]
         raise SceneError(f"{key}[{i}][{j}]", f"must be a finite number or nan (a hole), got {array[i, j]}")
-    big = np.abs(np.nan_to_num(array)) > MAX_MAGNITUDE
+    big = np.abs(np.nan_to_num(array)) > MAX_COORDINATE
     if big.any():
         i, j = np.argwhere(big)[0]
-        raise SceneError(f"{key}[{i}][{j}]", f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}, "
+        raise SceneError(f"{key}[{i}][{j}]", f"must lie between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g}, "
                                              f"got {array[i, j]:g}")
     return array
 
@@ -989,7 +1065,8 @@ def _axis(value, key: str, along: str, count: int, shape: tuple) -> np.ndarray:
             value = value.tolist() if value.dtype.kind in "iuf" else list(value)
         if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
             raise SceneError(key, f"must be a list of numbers, [min, max], or rows of numbers, got {_show(value)}")
-        values = np.array([number(v, f"{key}[{i}]") for i, v in enumerate(value)], dtype=np.float64)
+        values = np.array([number(v, f"{key}[{i}]", magnitude=MAX_COORDINATE) for i, v in enumerate(value)],
+                          dtype=np.float64)
         if len(values) == 2 and count != 2:
             values = np.linspace(values[0], values[1], count)      # [min, max], spread evenly
         elif len(values) != count:
@@ -1106,11 +1183,12 @@ class Grid(_OnGrid, Shape):
     Border vertices that coincide (a grid that wraps around) are welded.
     """
 
-    z: Annotated[Rows, Meaning("rows of heights: z[i][j] lies at (x[j], y[i]); nan leaves a hole")] | np.ndarray | None = None
-    x: (Annotated[tuple[float, ...], Meaning("one x per column of z, or [min, max] spread evenly")]
-        | Annotated[Rows, Meaning("an x per value of z")] | np.ndarray | None) = None
-    y: (Annotated[tuple[float, ...], Meaning("one y per row of z, or [min, max] spread evenly")]
-        | Annotated[Rows, Meaning("a y per value of z")] | np.ndarray | None) = None
+    z: (Annotated[Rows, Meaning("rows of heights: z[i][j] lies at (x[j], y[i]); nan leaves a hole"), LENGTH]
+        | np.ndarray | None) = None
+    x: (Annotated[tuple[float, ...], Meaning("one x per column of z, or [min, max] spread evenly"), LENGTH]
+        | Annotated[Rows, Meaning("an x per value of z"), LENGTH] | np.ndarray | None) = None
+    y: (Annotated[tuple[float, ...], Meaning("one y per row of z, or [min, max] spread evenly"), LENGTH]
+        | Annotated[Rows, Meaning("a y per value of z"), LENGTH] | np.ndarray | None) = None
 
     closed = False
     convex = False
@@ -1142,6 +1220,12 @@ class Grid(_OnGrid, Shape):
             elif value is not None:
                 self._set(name, tuple(float(v) for v in value))
         _grid_pieces(self, points, "z")
+        self._check_place()
+
+    def _scaled_fields(self, k):
+        rows, columns = len(self.z), len(self.z[0])       # left out, x and y are the column and row numbers
+        return {name: tuple(np.ldexp(np.arange(count, dtype=np.float64), k).tolist())
+                for name, count in (("x", columns), ("y", rows)) if getattr(self, name) is None}
 
     def _shapes(self):
         rows, columns = len(self.z), len(self.z[0])
@@ -1220,7 +1304,16 @@ class Parametric(_OnGrid, Shape):
         nu, nv = self.resolution
         u, v = np.meshgrid(np.linspace(*spans[0], nu + 1), np.linspace(*spans[1], nv + 1), indexing="ij")
         points = np.stack([evaluate_finite(f, name, u=u, v=v) for f, name in zip(functions, "xyz")], axis=-1)
+        big = np.abs(points) > MAX_COORDINATE
+        if big.any():
+            at = np.argwhere(big)[0]
+            raise SceneError("xyz"[at[2]], f"gives {points[tuple(at)]:g} at u={u[at[0], at[1]]:g}, v={v[at[0], at[1]]:g}: "
+                                           f"it must lie between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g}")
         _grid_pieces(self, points[None], "resolution")
+        self._check_place()
+
+    def _scaled_fields(self, k):
+        return {name: _rescaled(self, name, ("u", "v"), (), k) for name in ("x", "y", "z")}
 
     def _shapes(self):
         nu, nv = self.resolution
@@ -1240,8 +1333,8 @@ def _control_points(patches, vertices) -> np.ndarray:
             raise SceneError("vertices", "must be a list of [x, y, z] points") from None
         if points.ndim != 2 or points.shape[1] != 3 or not len(points):
             raise SceneError("vertices", "must be a list of [x, y, z] points")
-        if not np.all(np.isfinite(points)) or np.abs(points).max() > MAX_MAGNITUDE:
-            raise SceneError("vertices", f"must be finite numbers between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g}")
+        if not np.all(np.isfinite(points)) or np.abs(points).max() > MAX_COORDINATE:
+            raise SceneError("vertices", f"must be finite numbers between -{MAX_COORDINATE:g} and {MAX_COORDINATE:g}")
     if patches is None or isinstance(patches, (str, bytes, dict)) or not hasattr(patches, "__len__") or not len(patches):
         raise SceneError("patches", "must be a list of patches: each 16 [x, y, z] control points, or 16 indices "
                                     "into vertices (rows of 4 along u)")
@@ -1257,7 +1350,7 @@ def _control_points(patches, vertices) -> np.ndarray:
             got = f"{len(patch)} items" if hasattr(patch, "__len__") and not isinstance(patch, (str, dict)) else _show(patch)
             raise SceneError(where, f"must be 16 {what} (rows of 4 along u), got {got}")
         if vertices is None:
-            control.append([vector(p, f"{where}[{i}]", 3) for i, p in enumerate(patch)])
+            control.append([vector(p, f"{where}[{i}]", 3, magnitude=MAX_COORDINATE) for i, p in enumerate(patch)])
         else:
             control.append(points[[number(i, f"{where}[{j}]", integer=True, low=0, high=len(points) - 1)
                                    for j, i in enumerate(patch)]])
@@ -1307,6 +1400,12 @@ class Bezier(_OnGrid, Shape):
         self._set("_control", control)
         check_budget("resolution", len(control) * self.resolution[0] * self.resolution[1])
         _grid_pieces(self, grids.bezier_points(control, self.resolution), "resolution")
+        self._check_place()
+
+    def _scaled_fields(self, k):
+        if self.vertices is not None:             # the patches are indices into them
+            return {"vertices": np.ldexp(np.asarray(self.vertices, dtype=np.float64), k)}
+        return {"model": None, "patches": np.ldexp(self._control, k)}
 
 
 KINDS = {"sphere": Sphere, "torus": Torus, "box": Box, "mesh": Mesh, "surface": Surface,

@@ -457,8 +457,9 @@ def _box(span, axes: Axes, frame, style, text, color):
             outward[2] = 0.0
         length = np.linalg.norm(outward)
         outward = outward / length if length > 0 else np.eye(3)[others[0]]
+        # Round numbers of the scene's own: the frame's are those times 2 ** -k (svgfacets.units).
         values = (np.asarray(axes.ticks[axis], dtype=float) if isinstance(axes.ticks, tuple)
-                  else nice_ticks(span[axis, 0], span[axis, 1], axes.ticks))
+                  else np.ldexp(nice_ticks(*frame.in_scene_units(span[axis]), axes.ticks), -frame.scale_exponent))
         values = values[(values >= span[axis, 0] - 1e-9 * diagonal) & (values <= span[axis, 1] + 1e-9 * diagonal)]
         on_edge = np.repeat(base[None], len(values), axis=0)
         on_edge[:, axis] = values
@@ -466,7 +467,7 @@ def _box(span, axes: Axes, frame, style, text, color):
         tick_points += [np.stack([a, b]) for a, b in zip(on_edge, ends)]
         middle_end = base + 0.025 * diagonal * outward
         away = _away(view, base, axis, outward, span, diagonal)
-        shown = tick_text(values)
+        shown = tick_text(frame.in_scene_units(values))
         boxes = np.array([text_box(t, size) for t in shown]).reshape(-1, 2)
         reach = np.abs(away) @ boxes.T if len(boxes) else np.zeros(0)       # each box's extent along `away`
         ends_px = _screen(view, ends).reshape(-1, 2)

@@ -25,7 +25,7 @@ from .shapes import Sphere, steps_for
 ROUNDING = 0.5 * 2 ** 0.5
 
 
-def resolve(scene):
+def resolve(scene, scale_exponent: int = 0):
     """The scene with every tolerance turned into step counts (and a precision).
 
     The zoom comes from the camera, or from fitting the shapes as given
@@ -33,7 +33,8 @@ def resolve(scene):
     tessellation gets what is left of each tolerance once rounding to the
     grid is taken off. (A fifth for the rounding gave the smallest files of
     precisions 0 to 3 in 13 of 14 sphere scenes, tolerances 0.1 to 6 px:
-    fewer decimals cost more facets.)
+    fewer decimals cost more facets.) ``scale_exponent``: that of a
+    normalised scene (:func:`svgfacets.units.normalised`), for errors.
     """
     tolerances = [s.tolerance for s in scene.shapes if s.tolerance is not None]
     if not tolerances and not any(s.shading_tolerance is not None for s in scene.shapes):
@@ -42,7 +43,7 @@ def resolve(scene):
     if canvas.precision is None and tolerances:
         canvas = replace(canvas, precision=precision_for(min(tolerances)))
     rounding = ROUNDING / 10 ** (1 if canvas.precision is None else canvas.precision)
-    view = first_view(scene)
+    view = first_view(scene, scale_exponent)
     shapes = []
     for shape in scene.shapes:
         if shape.tolerance is not None:
@@ -55,10 +56,10 @@ def resolve(scene):
     return scene.replace(shapes=tuple(shapes), canvas=canvas)
 
 
-def first_view(scene) -> View:
+def first_view(scene, scale_exponent: int = 0) -> View:
     """The view fitted to the shapes as given, before their tolerances choose counts."""
     size = max([s.extent() for s in scene.shapes], default=1.0)
-    return fit_view(scene, tessellate(scene.shapes, size)[0].corners)
+    return fit_view(scene, tessellate(scene.shapes, size)[0].corners, scale_exponent)
 
 
 def precision_for(tolerance: float) -> int:

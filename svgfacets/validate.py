@@ -48,6 +48,24 @@ class Bounds:
     high_open: bool = False
 
 
+@dataclass(frozen=True)
+class Unit:
+    """A number field in scene units: ``Annotated[float, Bounds(0), LENGTH]``.
+
+    ``power`` is 1 for coordinates and lengths, -1 for quantities per scene
+    unit (a camera's ``zoom``, px per unit). Such a number is checked
+    within :data:`MAX_COORDINATE` rather than :data:`MAX_MAGNITUDE` (a scene
+    may have any scale), and :func:`svgfacets.units.normalised` multiplies it
+    by ``2 ** (-power * k)`` when it brings the scene's scale near 1.
+    """
+
+    power: int = 1
+
+
+LENGTH = Unit(1)
+PER_LENGTH = Unit(-1)
+
+
 def field_type(cls, name: str):
     """``(type, bounds, optional)`` of field ``name`` of the dataclass ``cls``,
     from its annotation: ``Annotated[int, Bounds(1)] | None`` gives ``(int, Bounds(1), True)``."""
@@ -68,25 +86,46 @@ def _field_types(cls) -> dict:
     return found
 
 
+def field_unit(cls, name: str) -> Unit | None:
+    """The :class:`Unit` of field ``name`` of the dataclass ``cls`` (``None``: not in scene units)."""
+    return _field_units(cls).get(name)
+
+
+@cache
+def _field_units(cls) -> dict:
+    found = {}
+    for name, hint in typing.get_type_hints(cls, include_extras=True).items():
+        for part in (hint, *typing.get_args(hint)):
+            if typing.get_origin(part) is typing.Annotated:
+                unit = next((m for m in part.__metadata__ if isinstance(m, Unit)), None)
+                if unit is not None:
+                    found[name] = unit
+                    break
+    return found
+
+
 def checked(obj, name: str):
     """Field ``name`` of the dataclass instance ``obj``, checked as its annotation says:
     a number (an integer for ``int``) within its :class:`Bounds`, or a list of
     as many such numbers as its ``tuple[...]`` has; ``None`` stays ``None`` for
-    an optional field. The error names the bare key, as :func:`number` does."""
+    an optional field. A field in scene units (:class:`Unit`) may reach
+    :data:`MAX_COORDINATE`, any other :data:`MAX_MAGNITUDE`. The error names
+    the bare key, as :func:`number` does."""
     hint, bounds, optional = field_type(type(obj), name)
     value = getattr(obj, name)
     if value is None and optional:
         return None
+    magnitude = MAX_COORDINATE if field_unit(type(obj), name) is not None else MAX_MAGNITUDE
     if hint in (int, float):
-        return number(value, name, integer=hint is int, **_limits(bounds))
+        return number(value, name, integer=hint is int, magnitude=magnitude, **_limits(bounds))
     items = typing.get_args(hint)
     if typing.get_origin(hint) is tuple and items and Ellipsis not in items:
         if len(set(items)) == 1 and items[0] in (int, float):      # one bound for every item
-            return vector(value, name, len(items), integer=items[0] is int, **_limits(bounds))
+            return vector(value, name, len(items), integer=items[0] is int, magnitude=magnitude, **_limits(bounds))
         parts = [_unwrap(item) for item in items]                   # a bound per item
         if all(kind in (int, float) for kind, _ in parts):
             values = _sequence(value, name, len(parts))
-            return tuple(number(v, f"{name}[{i}]", integer=kind is int, **_limits(limit))
+            return tuple(number(v, f"{name}[{i}]", integer=kind is int, magnitude=magnitude, **_limits(limit))
                          for i, (v, (kind, limit)) in enumerate(zip(values, parts)))
     raise TypeError(f"{type(obj).__name__}.{name}: checked() needs a number or a fixed list of numbers, "
                     f"annotated {hint}")
@@ -109,9 +148,19 @@ def _limits(bounds: Bounds | None) -> dict:
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 
-#: The largest magnitude of any number in a scene: positions, sizes, zoom.
-#: Scenes of any scale render alike up to it (1e-6 and 1e6 are tested).
+#: The largest magnitude of a number in a scene that is not in scene units
+#: (px, colour values, parameters, light directions): beyond it, the picture
+#: loses its precision.
 MAX_MAGNITUDE = 1e12
+
+#: The largest magnitude of a number in scene units (coordinates, lengths, a
+#: camera's zoom, distance and target; :class:`Unit`). The renderer brings
+#: a scene's scale near 1 by a power of two (:mod:`svgfacets.units`), so
+#: any scale draws alike; this keeps what is computed before that (sums,
+#: rotations, formulas) a factor 1e18 below the largest float (1.8e308),
+#: as :data:`svgfacets.units.SMALLEST_SCALE` keeps a scene's details 1e16
+#: above the floats that lose digits (2.2e-308).
+MAX_COORDINATE = 1e290
 
 
 class SceneError(ValueError):
@@ -178,8 +227,12 @@ def check_budget(key: str, count: int) -> None:
         )
 
 
-def number(value, key: str, *, low=None, high=None, low_open=False, high_open=False, integer=False) -> float:
-    """A finite number (bool refused) within [low, high]; ``low_open`` excludes low, ``high_open`` high."""
+def number(value, key: str, *, low=None, high=None, low_open=False, high_open=False, integer=False,
+           magnitude: float = MAX_MAGNITUDE) -> float:
+    """A finite number (bool refused) within [low, high]; ``low_open`` excludes low, ``high_open`` high.
+
+    Its magnitude may reach ``magnitude``: :data:`MAX_MAGNITUDE`, or
+    :data:`MAX_COORDINATE` for a number in scene units."""
     kind = "an integer" if integer else "a number"
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(key, f"must be {kind}, got {_show(value)}")
@@ -189,8 +242,8 @@ def number(value, key: str, *, low=None, high=None, low_open=False, high_open=Fa
         value = int(value)
     if not math.isfinite(value):
         raise SceneError(key, f"must be a finite number, got {value}")
-    if abs(value) > MAX_MAGNITUDE:
-        raise SceneError(key, f"must lie between -{MAX_MAGNITUDE:g} and {MAX_MAGNITUDE:g} "
+    if abs(value) > magnitude:
+        raise SceneError(key, f"must lie between -{magnitude:g} and {magnitude:g} "
                               f"(beyond, the picture loses its precision), got {value:g}")
     if low is not None and (value < low or (low_open and value == low)):
         bound = f"> {low}" if low_open else f">= {low}"

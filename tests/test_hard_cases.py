@@ -21,8 +21,9 @@ Independent answers and tolerances:
 - tori lit along their axis: the shadow's area, measured by rasterising the
   shadow path alone with cairosvg (nonzero rule, so overlaps count once),
   within 0.5 % of the exact area of the tessellated annulus or disc;
-- scaled scenes (1e-6 and 1e6): the raster equals the unscaled one with at
-  most 10 pixels differing, by at most 2 levels (measured: identical bytes);
+- scaled scenes (1e-6 and 1e6, and 1e-200 to 1e200): the raster equals the
+  unscaled one with at most 10 pixels differing, by at most 2 levels
+  (measured: identical bytes);
 - eye edge-on (alpha 0): the ground's path is a flat zero-area polygon; a
   sphere's raster is the analytic disc of radius R * zoom (every pixel more
   than 1 px inside painted, none more than 1 px outside), a torus's the
@@ -359,7 +360,7 @@ def test_azimuths_a_full_turn_apart_give_the_same_picture():
 
 
 # --------------------------------------------------------------------------
-# Scale: the same scene at 1e-6 and 1e6 gives the same picture
+# Scale: the same scene at 1e-6 and 1e6 (and 1e-200 to 1e200) gives the same picture
 
 def scaled_scene(k, shape):
     ground = Ground(z=-0.9 * k, corners=[[2.5 * k, 2.5 * k], [-2.5 * k, 2.5 * k],
@@ -384,13 +385,25 @@ def test_scaled_scene_gives_the_same_picture(shape, k):
     assert (difference > 0).sum() <= 10 and difference.max() <= 2
 
 
-def test_scene_scaled_far_beyond_1e6_gives_the_same_picture_or_a_clear_error():
+@pytest.mark.parametrize("k", [1e-200, 1e-100, 1e100, 1e200])
+def test_scene_scaled_far_beyond_1e6_gives_the_same_picture(k):
+    # Brought to a scale near 1 by a power of two (svgfacets.units): neither
+    # the areas of facets 1e-200 wide (1e-400) underflow, nor squares at 1e200.
     base = svgfacets.rasterize(render_checked(scaled_scene(1.0, "sphere"))).astype(int)
-    with pytest.raises(SceneError, match="between -1e\\+12 and 1e\\+12"):
-        scaled_scene(1e100, "sphere")             # beyond the largest number a scene may hold
-    got = svgfacets.rasterize(render_checked(scaled_scene(1e-100, "sphere"))).astype(int)
+    stats = Stats()
+    got = svgfacets.rasterize(render_checked(scaled_scene(k, "sphere"), stats)).astype(int)
+    assert stats.dropped == 0 and stats.drawn > 100
     difference = np.abs(got - base).max(axis=-1)
     assert (difference > 0).sum() <= 10 and difference.max() <= 2
+
+
+def test_scene_scaled_to_the_float_limits_is_refused_naming_the_key():
+    with pytest.raises(SceneError, match="between -1e\\+290 and 1e\\+290") as error:
+        scaled_scene(1e300, "sphere")             # beyond the largest number in scene units
+    assert error.value.key == "z"
+    with pytest.raises(SceneError, match="at least 1e-290") as error:
+        render_checked(scaled_scene(1e-300, "sphere"))
+    assert error.value.key == "ground"
 
 
 # --------------------------------------------------------------------------

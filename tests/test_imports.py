@@ -31,7 +31,7 @@ LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids", "heightfield",
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values"},
     "description": {"elements", "shapes", "scene", "schema"},
-    "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
+    "pipeline": {"units", "facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
                  "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
                  "figures", "coloring", "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},

@@ -78,6 +78,7 @@ from ..geometry import rotation
 from ..lighting import clamped, shade
 from ..projection import View
 from ..shadow import HORIZON
+from ..units import normalised
 
 #: Bisection stops when the bracket is below this fraction of the scene size.
 TOLERANCE = 1e-9
@@ -170,8 +171,11 @@ def reference(scene, scale: float = 1, samples: int = 1, chunk: int = CHUNK) -> 
         raise NotImplementedError("reference: a scene with a colour bar is not supported (the picture is the canvas)")
     if not (scale > 0 and math.isfinite(scale)):
         raise ValueError(f"scale must be a positive number, got {scale}")
-    # The render's own camera: fitted to the facets it would draw (shapes
-    # with a ``tolerance`` first get their step counts, as render() does).
+    # Traced at the scale the renderer draws at (svgfacets.units: a scene
+    # far from 1 in scale is brought near it by a power of two), with the
+    # render's own camera: fitted to the facets it would draw (shapes with a
+    # ``tolerance`` first get their step counts, as render() does).
+    scene, _ = normalised(scene)
     view = prepare(scene).view
     width = int(round(scene.canvas.width * scale))
     height = int(round(scene.canvas.height * scale))
