@@ -99,6 +99,16 @@ def surfaces(s):
             sf.bezier(patches=patch, resolution=(3, 3), center=(0, 0, 0.4 * s))]
 
 
+def solids(s):
+    """A box, the seed's lampshade, pyramids and a profile turned about z."""
+    return [sf.box(size=(s, 0.7 * s, 0.5 * s), center=(-1.2 * s, -1.0 * s, 0), rotate=(10, 20, 30)),
+            sf.lampshade(bottom_radius=0.6 * s, top_radius=0.3 * s, height=0.8 * s, steps=[16, 2],
+                         center=(1.0 * s, -1.0 * s, -0.5 * s)),
+            sf.pyramids(length=0.7 * s, level=1, center=(-1.0 * s, 1.0 * s, -0.6 * s)),
+            sf.revolve(profile=[[0, -0.6 * s], [0.6 * s, 0], [0.2 * s, 0.6 * s], [0, 0.6 * s]], steps=12,
+                       center=(1.0 * s, 1.0 * s, 0))]
+
+
 def scene(s, shapes=balls, camera=None, **more):
     """The shapes at scale s on the ground, with the camera's distance and target times s, its zoom over s."""
     camera = dict(camera or {})
@@ -129,9 +139,10 @@ def test_shapes_and_marks_scaled_by_a_power_of_two_draw_the_same_bytes(camera, k
 
 @pytest.mark.parametrize("k", [-660, 660])
 @pytest.mark.parametrize("camera", ["parallel", "perspective"])
-def test_meshes_grids_and_surfaces_scaled_by_a_power_of_two_draw_the_same_bytes(camera, k):
-    base = render(scene(1.0, surfaces, CAMERAS[camera]))
-    assert render(scene(2.0 ** k, surfaces, CAMERAS[camera])) == base
+@pytest.mark.parametrize("shapes", [surfaces, solids], ids=["surfaces", "solids"])
+def test_meshes_grids_surfaces_and_solids_scaled_by_a_power_of_two_draw_the_same_bytes(shapes, camera, k):
+    base = render(scene(1.0, shapes, CAMERAS[camera]))
+    assert render(scene(2.0 ** k, shapes, CAMERAS[camera])) == base
 
 
 @pytest.mark.parametrize("k", [-660, 660])
