@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 import svgfacets
+from svgfacets.writer import encode
 from svgfacets import cli, prepare
 from svgfacets.measure import metrics
 from svgfacets.measure.metrics import ImageError
@@ -173,7 +174,7 @@ def test_arrays_bytes_paths_and_png_inputs_agree(tmp_path):
     svg_path = tmp_path / "a.svg"
     svg_path.write_text(text)
     png_path = tmp_path / "a.png"
-    svgfacets.render(small_scene(), png_path)
+    png_path.write_bytes(encode(text, ".png"))     # cairosvg's PNG of the SVG (render paints its own: test_paint.py)
     raster = svgfacets.rasterize(text)
     for other in (raster, text.encode(), svg_path, str(svg_path), png_path, png_path.read_bytes(),
                   raster[..., :3]):
@@ -543,7 +544,7 @@ def test_cli_writes_the_diff_png(capsys, pictures, tmp_path):
 
 def test_cli_compares_png_files(capsys, pictures, tmp_path):
     png = tmp_path / "a.png"
-    svgfacets.render(small_scene(size=SMALL), png)
+    png.write_bytes(encode(svgfacets.render(small_scene(size=SMALL)), ".png"))   # cairosvg's raster of the SVG
     status, out, _ = compare_cli(capsys, pictures["a"], png, "--tolerance", "0", "--background", "#140000")
     assert status == 0 and "0.00: ok" in out
 
