@@ -47,14 +47,14 @@ def encode(picture: Picture, suffix: str, scale: float = 1.0) -> bytes:
     context = cairo.Context(surface)
     context.scale(factor / picture.units, factor / picture.units)
     context.translate(left * picture.units, top * picture.units)
-    _draw(cairo, context, picture)
+    _draw(cairo, context, picture, vector=suffix == ".pdf")
     if suffix == ".png":
         surface.write_to_png(out)
     surface.finish()
     return out.getvalue()
 
 
-def _draw(cairo, ctx, picture: Picture) -> None:
+def _draw(cairo, ctx, picture: Picture, vector: bool) -> None:
     s = picture.units
     left, top, right, bottom = picture.colorbar.room if picture.colorbar else (0, 0, 0, 0)
     if picture.colorbar:
@@ -65,13 +65,13 @@ def _draw(cairo, ctx, picture: Picture) -> None:
     for slot, (layers, silhouette) in enumerate(picture.groups):
         if slot == picture.ground_slot:
             _ground(ctx, picture)
-        _facets(cairo, ctx, layers, silhouette, s)
+        _facets(cairo, ctx, layers, silhouette, s, vector)
     if picture.ground_slot >= len(picture.groups):
         _ground(ctx, picture)
     _overlay(cairo, ctx, *picture.beneath, s)
     for layers, silhouette, opacity in picture.overlays:
         ctx.push_group()
-        _facets(cairo, ctx, layers, silhouette, s)
+        _facets(cairo, ctx, layers, silhouette, s, vector)
         ctx.pop_group_to_source()
         ctx.paint_with_alpha(float(f"{opacity:.4f}"))
     _overlay(cairo, ctx, picture.marks, picture.captions, s)
@@ -79,7 +79,15 @@ def _draw(cairo, ctx, picture: Picture) -> None:
         _colorbar(cairo, ctx, picture.colorbar, s)
 
 
+_HEX = re.compile(r"#[0-9a-fA-F]{6}")
+
+
 def _rgb(color: str) -> tuple[float, float, float]:
+    """A colour as cairo's channels: the facets' ``#rrggbb`` read at once, any other CSS colour by
+    :func:`svgfacets.colors.parse_color` (the scene's own colours: the same parser as the scene's)."""
+    if _HEX.fullmatch(color):
+        value = int(color[1:], 16)
+        return (value >> 16) / 255, ((value >> 8) & 255) / 255, (value & 255) / 255
     r, g, b = colors.parse_color(color)
     return r / 255, g / 255, b / 255
 
@@ -103,29 +111,43 @@ def _ground(ctx, picture: Picture) -> None:
         ctx.restore()
 
 
-def _facets(cairo, ctx, layers, silhouette: str, s: int) -> None:
+def _facets(cairo, ctx, layers, silhouette: str, s: int, grouped: bool) -> None:
     """The underlay (clipped to the silhouette, stroked in each path's colour), then the
     facets exactly: the two ``<use>`` of :func:`svgfacets.svg._facets`."""
     if not layers:
         return
     hides = any(layer.width is None for layer in layers)
     ctx.set_line_join(cairo.LINE_JOIN_ROUND)
+    paths = [d if d is not None else layer.d for d, layer in zip(_prepare([layer.d for layer in layers]), layers)]
     if UNDERLAY_WIDTH and silhouette and hides:
-        ctx.save()
-        _path(ctx, silhouette)
-        ctx.clip()
-        for layer in layers:
-            _layer(ctx, layer, s, UNDERLAY_WIDTH * s)
+        if grouped:
+            # PDF: the underlay as one group, clipped as a whole (the SVG's clip-path on the
+            # <use>); cairo's PDF writer takes seconds over a clip applied to 10,000 paths
+            ctx.push_group()
+        else:
+            # PNG: every path clipped, as cairosvg clips them (its raster is the checks' reference)
+            ctx.save()
+            _path(ctx, silhouette)
+            ctx.clip()
+        for layer, path in zip(layers, paths):
+            _layer(ctx, layer, path, s, UNDERLAY_WIDTH * s)
+        if grouped:
+            ctx.pop_group_to_source()
+            ctx.save()
+            _path(ctx, silhouette)
+            ctx.clip()
+            ctx.paint()
         ctx.restore()
-    for layer in layers:
-        _layer(ctx, layer, s, None if hides else 1.0)
+    for layer, path in zip(layers, paths):
+        _layer(ctx, layer, path, s, None if hides else 1.0)
 
 
-def _layer(ctx, layer, s: int, inherited: float | None) -> None:
-    """One facet path: its fill, and its stroke at its own width, or at the ``<use>``'s
-    ``inherited`` width (``None``: the exact drawing, whose inherited strokes are hidden)."""
+def _layer(ctx, layer, path, s: int, inherited: float | None) -> None:
+    """One facet path (``path``: its data, prepared or as text): its fill, and its stroke at its own
+    width, or at the ``<use>``'s ``inherited`` width (``None``: the exact drawing, whose inherited
+    strokes are hidden)."""
     width = layer.width * s if layer.width is not None else inherited
-    _path(ctx, layer.d)
+    _path(ctx, path)
     stroke = layer.stroke if width else None
     if layer.fill:
         _fill(ctx, layer.fill, preserve=bool(stroke))
@@ -207,35 +229,48 @@ _POLYGONS = re.compile(r"(?:M-?\d+[ -]\d+l[-\d ]*z)+")
 MOVE_TO, LINE_TO, CLOSE_PATH = 0, 1, 3       # cairo_path_data_type_t
 
 
-def _path(ctx, d: str) -> None:
-    """The SVG path data ``d`` as cairo's current path: facet layers (closed polygons of
-    integers, the most of the data) in one call (:func:`_polygons`), the rest token by token."""
+def _path(ctx, d) -> None:
+    """The SVG path data ``d`` as cairo's current path: prepared path data
+    (:func:`_prepare`) in one call, a string of closed polygons through the same
+    numpy parse, any other data token by token."""
+    if isinstance(d, np.ndarray):
+        return _append(ctx, d)
     if len(d) > 64 and _POLYGONS.fullmatch(d):
-        try:
-            return _polygons(ctx, d)
-        except (AttributeError, ImportError, ValueError):   # no cffi handles in this cairocffi: token by token
-            pass
+        prepared = _prepare([d])[0]
+        if prepared is not None:
+            return _append(ctx, prepared)
     _tokens(ctx, d)
 
 
-def _polygons(ctx, d: str) -> None:
-    """Closed polygons ``M x y l dx dy ... z`` appended as one ``cairo_path_t`` made with numpy."""
-    from cairocffi import cairo as library, ffi
-
-    spaced = d.replace("l", " ").replace("z", " ").replace("-", " -")
+def _prepare(paths: list) -> list:
+    """Each path's cairo path data (``(n, 2) float64`` rows of ``cairo_path_data_t``), parsed
+    with numpy all at once for the paths that are closed polygons ``M x y l dx dy ... z``
+    (the facet layers: nearly all the data), ``None`` for the others (and for all, when
+    this cairocffi has no cffi handles)."""
+    try:
+        from cairocffi import cairo as library, ffi  # noqa: F401 (checked here, used by _append)
+    except ImportError:
+        return [None] * len(paths)
+    chosen = [i for i, d in enumerate(paths) if _POLYGONS.fullmatch(d)]
+    result = [None] * len(paths)
+    if not chosen:
+        return result
+    joined = "".join(paths[i] for i in chosen)
+    spaced = joined.replace("l", " ").replace("z", " ").replace("-", " -")
     counts = np.fromiter((len(chunk.split()) // 2 for chunk in spaced.split("M")[1:]), dtype=np.int64)
     numbers = np.fromstring(spaced.replace("M", " "), sep=" ").reshape(-1, 2)   # noqa: NPY201 (text mode)
     if counts.sum() != len(numbers):
-        raise ValueError("path data that is not closed polygons")
+        return result
     # each polygon's first pair is absolute, the others steps from the one before
     first = np.zeros(len(numbers), dtype=bool)
     first[np.cumsum(counts) - counts] = True
     points = np.cumsum(numbers, axis=0)
     points -= np.repeat(points[first] - numbers[first], counts, axis=0)
-    # cairo_path_data_t: a header (type, length) then its points; close_path is a header alone
-    size = 2 * len(points) + len(counts)
+    # cairo_path_data_t: a header (type, length) then its point; close_path is a header alone
+    rows = 2 * counts + 1
+    size = int(rows.sum())
     data = np.zeros((size, 2), dtype=np.float64)
-    polygon_start = np.cumsum(2 * counts + 1) - (2 * counts + 1)
+    polygon_start = np.cumsum(rows) - rows
     within = np.arange(len(points)) - np.repeat(np.cumsum(counts) - counts, counts)
     header = np.repeat(polygon_start, counts) + 2 * within
     data[header + 1] = points
@@ -245,10 +280,22 @@ def _polygons(ctx, d: str) -> None:
     close = polygon_start + 2 * counts
     headers[close, 0] = CLOSE_PATH
     headers[close, 1] = 1
+    # each path's polygons: as many as its M's
+    ends = np.cumsum([paths[i].count("M") for i in chosen])
+    bounds = np.concatenate([[0], np.cumsum(rows)])[np.concatenate([[0], ends])]
+    for i, low, high in zip(chosen, bounds[:-1].tolist(), bounds[1:].tolist()):
+        result[i] = data[low:high]
+    return result
+
+
+def _append(ctx, data: np.ndarray) -> None:
+    """Prepared rows of ``cairo_path_data_t`` appended to the current path in one call."""
+    from cairocffi import cairo as library, ffi
+
     path = ffi.new("cairo_path_t *")
     path.status = 0
     path.data = ffi.cast("cairo_path_data_t *", ffi.from_buffer(data))
-    path.num_data = size
+    path.num_data = len(data)
     library.cairo_append_path(ctx._pointer, path)
 
 

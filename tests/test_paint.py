@@ -112,9 +112,9 @@ def test_the_polygon_fast_path_makes_the_path_token_by_token_makes():
     import cairocffi
     pic = picture(sf.load_scene(REPO / "gallery" / "31-moebius.toml"))
     d = max((layer.d for layers, _ in pic.groups for layer in layers), key=len)
-    assert paint._POLYGONS.fullmatch(d)
+    assert paint._POLYGONS.fullmatch(d) and paint._prepare([d])[0] is not None
     paths = []
-    for make in (paint._polygons, paint._tokens):
+    for make in (paint._path, paint._tokens):
         context = cairocffi.Context(cairocffi.ImageSurface(cairocffi.FORMAT_ARGB32, 4, 4))
         make(context, d)
         paths.append(context.copy_path())
