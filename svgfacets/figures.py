@@ -21,9 +21,10 @@ import os
 import re
 from pathlib import Path
 
-from .render import render
+from . import paint, svg
+from .render import XML_HEADER, picture
 from .scene import Scene
-from .writer import OutputError, encode, write_atomic
+from .writer import OutputError, check_raster, encode, write_atomic
 
 #: The formats :meth:`Figure.savefig` writes, by the name matplotlib uses.
 SAVEFIG_FORMATS = ("png", "pdf", "svg")
@@ -43,13 +44,15 @@ MIME_SVG, MIME_PNG = "image/svg+xml", "image/png"
 
 class Figure:
     """One picture: the SVG text of a rendered scene (rendered once, when
-    first needed) or SVG text given as is.
+    first needed; its PNG and PDF painted from the picture, :mod:`svgfacets.paint`)
+    or SVG text given as is (converted by cairosvg).
 
     ``dpi``: raster pixels per inch of the PNG that notebooks are shown and
     :meth:`savefig` writes by default; 96 gives one PNG pixel per SVG px.
     """
 
     def __init__(self, source, *, dpi: float = PX_PER_INCH):
+        self._picture = None
         if isinstance(source, Scene):
             self.scene, self._svg = source, None
         elif isinstance(source, (str, bytes)) and _looks_like_svg(source):
@@ -63,7 +66,8 @@ class Figure:
     def svg(self) -> str:
         """The SVG text (the scene is rendered on first use, then kept)."""
         if self._svg is None:
-            self._svg = render(self.scene)
+            self._picture = picture(self.scene)
+            self._svg = XML_HEADER + svg.to_svg(self._picture)
         return self._svg
 
     @property
@@ -78,7 +82,13 @@ class Figure:
     def to_bytes(self, format: str = "svg", dpi: float | None = None) -> bytes:
         """The figure as SVG, PNG (at ``dpi``, by default the figure's) or PDF bytes."""
         fmt = _check_format(format)
-        return encode(self.svg, f".{fmt}", _check_dpi(self.dpi if dpi is None else dpi) / PX_PER_INCH)
+        scale = _check_dpi(self.dpi if dpi is None else dpi) / PX_PER_INCH
+        text = self.svg
+        if self._picture is None or fmt == "svg":         # SVG text given as is: cairosvg converts it
+            return encode(text, f".{fmt}", scale)
+        if fmt == "png":
+            check_raster(*self.size, scale)
+        return paint.encode(self._picture, f".{fmt}", scale)      # a scene's picture, painted
 
     def savefig(self, fname, *, transparent=None, dpi="figure", format=None, **kwargs) -> None:
         """Save the figure, as matplotlib's ``Figure.savefig`` does.

@@ -65,8 +65,8 @@ def test_scene_shows_itself_as_svg_and_png(scene, svg_text, pixels):
 
 def test_mimebundle_honours_include_and_exclude(scene, monkeypatch):
     calls = []
-    real = figures.encode
-    monkeypatch.setattr(figures, "encode", lambda *args: calls.append(args[1]) or real(*args))
+    real = figures.paint.encode                   # a scene's PNG is painted from its picture
+    monkeypatch.setattr(figures.paint, "encode", lambda *args: calls.append(args[1]) or real(*args))
     assert set(scene._repr_mimebundle_(exclude={"image/png"})) == {"image/svg+xml"}
     assert set(scene._repr_mimebundle_(include={"image/svg+xml", "text/html"})) == {"image/svg+xml"}
     assert calls == [], "the PNG is rasterised only when it is asked for"
@@ -92,7 +92,7 @@ def test_a_sharper_png_is_shown_at_the_figures_size(scene):
 
 
 def test_a_figure_of_svg_text_renders_nothing(svg_text, monkeypatch):
-    monkeypatch.setattr(figures, "render", lambda scene: pytest.fail("rendered"))
+    monkeypatch.setattr(figures, "picture", lambda scene: pytest.fail("rendered"))
     fig = svgfacets.figure(svg_text)
     assert fig.svg == svg_text and fig.size == (SIZE, SIZE) and fig.scene is None
     assert svgfacets.figure(svg_text.encode()).svg == svg_text
@@ -103,8 +103,8 @@ def test_a_figure_of_svg_text_renders_nothing(svg_text, monkeypatch):
 
 def test_a_scene_is_rendered_once(scene, monkeypatch):
     calls = []
-    real = figures.render
-    monkeypatch.setattr(figures, "render", lambda s: calls.append(s) or real(s))
+    real = figures.picture
+    monkeypatch.setattr(figures, "picture", lambda s: calls.append(s) or real(s))
     fig = svgfacets.figure(scene)
     fig._repr_mimebundle_()
     fig.savefig(io.BytesIO(), format="pdf")
