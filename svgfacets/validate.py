@@ -236,6 +236,7 @@ def number(value, key: str, *, low=None, high=None, low_open=False, high_open=Fa
     Its magnitude may reach ``magnitude``: :data:`MAX_MAGNITUDE`, or
     :data:`MAX_COORDINATE` for a number in scene units."""
     kind = "an integer" if integer else "a number"
+    value = _plain_number(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(key, f"must be {kind}, got {_show(value)}")
     if integer and isinstance(value, float):
@@ -254,6 +255,21 @@ def number(value, key: str, *, low=None, high=None, low_open=False, high_open=Fa
         bound = f"< {high}" if high_open else f"<= {high}"
         raise SceneError(key, f"must be {bound}, got {value}")
     return int(value) if integer else float(value)
+
+
+def _plain_number(value):
+    """numpy's numbers (``np.float32(2)``, ``np.int64(20)``, a 0-d array of numbers) as Python's,
+    so that values straight from numpy are taken as the same numbers written by hand;
+    numpy's booleans stay booleans (refused as numbers, as ``true`` is)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
 
 
 def vector(value, key: str, length: int, **limits) -> tuple:

@@ -425,3 +425,25 @@ def test_facet_budget_applies_to_the_whole_scene(monkeypatch):
     shapes = [small_sphere(), small_sphere(center=(3, 0, 0))]      # 96 facets each, 192 in all
     with pytest.raises(SceneError, match="facet budget"):
         Scene(shapes)
+
+
+def test_numpy_numbers_are_the_numbers_they_hold():
+    """Scientists' numbers come out of numpy: np.float32, np.int64, 0-d and 1-d arrays give the same
+    scene (and bytes) as the Python numbers and lists; numpy's booleans and non-whole floats for
+    counts are refused as Python's are."""
+    import numpy as np
+
+    def scene(n, v):
+        return svgfacets.Scene([svgfacets.sphere(radius=n(2.0), meridians=v(8), parallels=v(4), center=n([0, 0, 1]))],
+                               canvas=svgfacets.Canvas(width=v(100), height=v(90)),
+                               camera=svgfacets.Camera(alpha=n(30.0)), light=svgfacets.Light(direction=n([1.0, 1, 1])),
+                               ground=svgfacets.Ground(z=n(-1.0)),
+                               marks=(svgfacets.label("x", at=n([0, 0, 3])), svgfacets.point(at=n([1.0, 1, 1]))))
+
+    plain = svgfacets.render(scene(lambda x: x, int))
+    assert svgfacets.render(scene(np.float32, np.int64)) == plain
+    assert svgfacets.render(scene(np.asarray, lambda x: np.asarray(x, dtype=np.uint16))) == plain
+    with pytest.raises(SceneError, match="radius: must be a number, got True"):
+        svgfacets.sphere(radius=np.bool_(True))
+    with pytest.raises(SceneError, match="meridians: must be an integer, got 20.5"):
+        svgfacets.sphere(meridians=np.float64(20.5))
