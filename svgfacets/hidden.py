@@ -22,6 +22,7 @@ whole, in order. :func:`seen_parts` applies it to a batch of the pipeline.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +39,10 @@ MAX_PIECES = 64
 MAX_OCCLUDERS_CLIPPED = 64
 #: The states :func:`visible_parts` gives.
 WHOLE, CLIPPED, HIDDEN = 0, 1, 2
+#: With ``SVGFACETS_KERNELS=auto`` (the default), the subtraction runs
+#: compiled (:mod:`svgfacets.hidden_kernels`, numba) from this many
+#: occluding pairs on, where it saves more than loading numba costs.
+KERNEL_PAIRS = 20_000
 
 
 @dataclass(frozen=True)
@@ -225,13 +230,20 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     back, front = back[keep], front[keep]
     if len(back) == 0:
         return state, polygons[:0], np.zeros(0, np.int64), apart | ~unusable & (state != WHOLE)
-    held = _inside(polygons[back], polygons[front]).sum(axis=1)
+    compiled = kernels(len(back))
+    if compiled is None:
+        held = _inside(polygons[back], polygons[front]).sum(axis=1)
+    else:
+        # one layout and dtype each, so that numba compiles (and caches) one version
+        polygons = np.ascontiguousarray(polygons)
+        held = compiled.held(polygons, back.astype(np.int64), front.astype(np.int64))
     tested, first, number, front = _occluder_lists(back, front, held, MAX_OCCLUDERS_CLIPPED, m)
-    visible, found = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
-    if found:
-        width = max(p.shape[1] for p, _ in found)
-        pieces = np.concatenate([pad_corners(p, width) for p, _ in found])
-        owner = np.concatenate([o for _, o in found])
+    if compiled is None:
+        visible, pieces, owner = _subtract_all(polygons, tested, first, number, front, SPECK * unit * unit, m)
+    else:
+        visible, pieces, owner = compiled.subtract_all(polygons, *(a.astype(np.int64) for a in (tested, first, number, front)),
+                                                       float(SPECK * unit * unit), MAX_PIECES)
+    if len(owner):
         own = ~folded[owner]
         by_owner = np.argsort(owner[own], kind="stable")
         pieces, owner = pieces[own][by_owner], owner[own][by_owner]
@@ -243,6 +255,29 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     state[clipped] = CLIPPED
     apart |= (state != WHOLE) & ~unusable
     return state, pieces, owner, apart
+
+
+def kernels(size):
+    """The compiled kernels (:mod:`svgfacets.hidden_kernels`) for a subtraction of
+    ``size`` occluding pairs, or None for the numpy functions here.
+
+    ``SVGFACETS_KERNELS`` chooses: ``numpy``, ``numba`` (an error if numba is
+    missing), or ``auto`` (the default): numba when it is installed and
+    ``size`` is at least :data:`KERNEL_PAIRS`. Both give the same bytes; the
+    numpy functions are the reference.
+    """
+    choice = os.environ.get("SVGFACETS_KERNELS", "auto").strip().lower() or "auto"
+    if choice not in ("numpy", "numba", "auto"):
+        raise ValueError(f"SVGFACETS_KERNELS is numpy, numba or auto, not {choice!r}")
+    if choice == "numpy" or (choice == "auto" and size < KERNEL_PAIRS):
+        return None
+    try:
+        from . import hidden_kernels
+    except ImportError as error:
+        if choice == "numba":
+            raise ImportError(f"SVGFACETS_KERNELS=numba needs numba ({error}): pip install 'svgfacets[fast]'") from None
+        return None
+    return hidden_kernels
 
 
 def _occluder_lists(back, front, held, limit, m):
@@ -324,10 +359,10 @@ def _inside(points: np.ndarray, occluders: np.ndarray) -> np.ndarray:
 def _subtract_all(polygons, tested, first, number, front, speck, m):
     """Subtract each tested polygon's occluders in turn.
 
-    Returns ``(visible (m,) bool, found)``: ``found`` lists ``(pieces,
-    owner)`` of what is left of every polygon that keeps something.
-    Polygons cut into more than :data:`MAX_PIECES` count as visible and give
-    no pieces.
+    Returns ``(visible (m,) bool, pieces (p, K, 2), owner (p,))``: what is
+    left of every polygon that keeps something, round by round (the order
+    :func:`svgfacets.hidden_kernels.subtract_all` is held to). Polygons cut
+    into more than :data:`MAX_PIECES` count as visible and give no pieces.
     """
     visible = np.zeros(m, dtype=bool)
     found = []
@@ -349,7 +384,10 @@ def _subtract_all(polygons, tested, first, number, front, speck, m):
             keep = ~many[owner]
             pieces, owner = pieces[keep], owner[keep]
         step += 1
-    return visible, found
+    if not found:
+        return visible, polygons[:0], np.zeros(0, np.int64)
+    width = max(p.shape[1] for p, _ in found)
+    return visible, np.concatenate([pad_corners(p, width) for p, _ in found]), np.concatenate([o for _, o in found])
 
 
 def _subtract(pieces, owner, occluders, speck):
