@@ -23,6 +23,7 @@ whole, in order. :func:`seen_parts` applies it to a batch of the pipeline.
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,8 +42,11 @@ MAX_OCCLUDERS_CLIPPED = 64
 WHOLE, CLIPPED, HIDDEN = 0, 1, 2
 #: With ``SVGFACETS_KERNELS=auto`` (the default), the subtraction runs
 #: compiled (:mod:`svgfacets.hidden_kernels`, numba) from this many
-#: occluding pairs on, where it saves more than loading numba costs.
-KERNEL_PAIRS = 20_000
+#: occluding pairs on, where it saves more than loading numba costs (about
+#: 1 s in a fresh process: benchmarks/kernels.md) ...
+KERNEL_PAIRS = 50_000
+#: ... or from this many once an earlier stage of the process has loaded it.
+KERNEL_PAIRS_LOADED = 1_000
 
 
 @dataclass(frozen=True)
@@ -263,13 +267,15 @@ def kernels(size):
 
     ``SVGFACETS_KERNELS`` chooses: ``numpy``, ``numba`` (an error if numba is
     missing), or ``auto`` (the default): numba when it is installed and
-    ``size`` is at least :data:`KERNEL_PAIRS`. Both give the same bytes; the
+    ``size`` is at least :data:`KERNEL_PAIRS` (:data:`KERNEL_PAIRS_LOADED`
+    when the kernels are loaded already). Both give the same bytes; the
     numpy functions are the reference.
     """
     choice = os.environ.get("SVGFACETS_KERNELS", "auto").strip().lower() or "auto"
     if choice not in ("numpy", "numba", "auto"):
         raise ValueError(f"SVGFACETS_KERNELS is numpy, numba or auto, not {choice!r}")
-    if choice == "numpy" or (choice == "auto" and size < KERNEL_PAIRS):
+    loaded = sys.modules.get(__name__.rpartition(".")[0] + ".hidden_kernels")
+    if choice == "numpy" or (choice == "auto" and size < (KERNEL_PAIRS_LOADED if loaded else KERNEL_PAIRS)):
         return None
     try:
         from . import hidden_kernels

@@ -33,11 +33,12 @@ def _jit(function):
 
 @_jit
 def _pairwise(terms, start, n):
-    """``terms[start:start + n].sum()`` as numpy adds a contiguous row: from -0.0
-    below 8 terms, in 8 running sums up to 128, as the sum of two halves (split
-    at a multiple of 8) beyond, here with a stack instead of recursion."""
+    """``terms[start:start + n].sum()`` as numpy adds a contiguous row: 0.0 plus
+    numpy's ``pairwise_sum`` (from -0.0 below 8 terms, in 8 running sums up to
+    128, as the sum of two halves split at a multiple of 8 beyond; here with a
+    stack instead of recursion)."""
     if n <= 128:
-        return _pairwise_leaf(terms, start, n)
+        return 0.0 + _pairwise_leaf(terms, start, n)
     first = np.empty(64, np.int64)      # the ranges being summed, and how far each has got
     size = np.empty(64, np.int64)
     stage = np.empty(64, np.int64)
@@ -65,7 +66,7 @@ def _pairwise(terms, start, n):
             sums[held - 2] = sums[held - 2] + sums[held - 1]
             held -= 1
             top -= 1
-    return sums[0]
+    return 0.0 + sums[0]
 
 
 @_jit
