@@ -261,9 +261,12 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     return state, pieces, owner, apart
 
 
-def kernels(size):
-    """The compiled kernels (:mod:`svgfacets.hidden_kernels`) for a subtraction of
-    ``size`` occluding pairs, or None for the numpy functions here.
+def kernels(size, name="hidden_kernels"):
+    """The compiled kernels for a stage of ``size`` pairs, or None for the numpy code.
+
+    ``name`` is the kernels' module: ``hidden_kernels`` (the subtraction
+    here, ``size`` its occluding pairs) or ``visibility_kernels`` (the pair
+    constraints of :mod:`svgfacets.visibility`).
 
     ``SVGFACETS_KERNELS`` chooses: ``numpy``, ``numba`` (an error if numba is
     missing), or ``auto`` (the default): numba when it is installed and
@@ -278,12 +281,15 @@ def kernels(size):
     if choice == "numpy" or (choice == "auto" and size < (KERNEL_PAIRS_LOADED if loaded else KERNEL_PAIRS)):
         return None
     try:
-        from . import hidden_kernels
+        if name == "visibility_kernels":
+            from . import visibility_kernels as module
+        else:
+            from . import hidden_kernels as module
     except ImportError as error:
         if choice == "numba":
             raise ImportError(f"SVGFACETS_KERNELS=numba needs numba ({error}): pip install 'svgfacets[fast]'") from None
         return None
-    return hidden_kernels
+    return module
 
 
 def _occluder_lists(back, front, held, limit, m):

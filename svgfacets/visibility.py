@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import pairs as pairing
+from .hidden import kernels
 from .geometry import (RELATIVE_TOLERANCE, clip_halfspace, depth_planes, inward_halfplanes, newell,
                        signed_area2, stack_padded, trim_repeats)
 
@@ -150,16 +151,21 @@ def exact_order(corners: np.ndarray, screen: np.ndarray, normals: np.ndarray, ey
 def _pair_constraints(corners, screen, depth_of, a, b, tolerance):
     """Directed constraints ``behind[i] -> front[i]`` and crossing facets."""
     flat = trim_repeats(screen)
-    overlap = _clip_convex(flat[a], flat[b])
     # Each facet's depth plane once, whatever the number of pairs it is in.
     involved = np.unique(np.concatenate([a, b]))
     planes = np.zeros((len(corners), 3))
     planes[involved] = depth_planes(screen[involved], depth_of(corners[involved]))
-    da = _depth_at(planes[a], overlap)
-    db = _depth_at(planes[b], overlap)
-    difference = da - db          # > 0: a farther
-    high = difference.max(axis=1)
-    low = difference.min(axis=1)
+    compiled = kernels(len(a), "visibility_kernels")
+    if compiled is None:
+        overlap = _clip_convex(flat[a], flat[b])
+        da = _depth_at(planes[a], overlap)
+        db = _depth_at(planes[b], overlap)
+        difference = da - db          # > 0: a farther
+        high = difference.max(axis=1)
+        low = difference.min(axis=1)
+    else:                             # the same numbers, one pair at a time (visibility_kernels.py)
+        high, low = compiled.depth_spans(np.ascontiguousarray(flat, np.float64), planes, a.astype(np.int64),
+                                         b.astype(np.int64))
     a_behind = (low >= -tolerance) & (high > tolerance)
     b_behind = (high <= tolerance) & (low < -tolerance)
     crosses = (high > tolerance) & (low < -tolerance)

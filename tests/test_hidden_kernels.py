@@ -1,7 +1,8 @@
-"""The compiled subtraction (svgfacets/hidden_kernels.py) against the numpy one it repeats.
+"""The compiled kernels (svgfacets/hidden_kernels.py, visibility_kernels.py) against the numpy code they repeat.
 
-The numpy functions of svgfacets/hidden.py are the reference: the kernels
-must give the same arrays, bit for bit, and so the same SVG bytes, on
+The numpy functions of svgfacets/hidden.py and visibility.py are the
+reference: the kernels must give the same arrays, bit for bit, and so the
+same SVG bytes, on
 generated hard scenes (tori through each other, a knot, a folded open
 sphere, crowded thin facets) and on random float polygons that overlap in
 heaps. The first run compiles the kernels (about 20 s of CPU, then cached
@@ -23,6 +24,7 @@ from svgfacets import hidden
 from svgfacets.measure import meshes
 
 kernels = pytest.importorskip("svgfacets.hidden_kernels", reason="numba is not installed")
+from svgfacets import visibility, visibility_kernels  # noqa: E402  (after the skip)
 
 
 @pytest.fixture
@@ -36,6 +38,20 @@ def calls(monkeypatch):
         return compiled(*args)
 
     monkeypatch.setattr(kernels, "subtract_all", counting)
+    return counted
+
+
+@pytest.fixture
+def spans(monkeypatch):
+    """Counts the pairs whose constraints the compiled code found."""
+    counted = []
+    compiled = visibility_kernels.depth_spans
+
+    def counting(flat, planes, a, b):
+        counted.append(len(a))
+        return compiled(flat, planes, a, b)
+
+    monkeypatch.setattr(visibility_kernels, "depth_spans", counting)
     return counted
 
 
@@ -60,10 +76,11 @@ def test_row_sums_are_numpys_to_the_bit(n):
 
 
 @pytest.mark.parametrize("name", sorted(meshes.SCENES))
-def test_hard_scenes_give_the_same_bytes(monkeypatch, calls, name):
+def test_hard_scenes_give_the_same_bytes(monkeypatch, calls, spans, name):
     scene = meshes.SCENES[name](size=260)
     numpy_svg, numba_svg = both(monkeypatch, lambda: svgfacets.render(scene))
     assert calls, "the compiled subtraction did not run"
+    assert spans, "the compiled pair constraints did not run"
     assert sum(calls) > 100, "too few polygons with occluders for a hard case"
     assert numba_svg == numpy_svg
 
@@ -116,6 +133,39 @@ def test_many_pieces_and_many_occluders_are_given_up_alike(monkeypatch, calls):
         assert got.shape == expected.shape and np.array_equal(got, expected)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_pair_constraints_are_the_same_numbers(monkeypatch, spans, seed):
+    """Pairs of random float triangles and quads (some not overlapping at all,
+    some of no area), random depth planes, some of them NaN."""
+    polygons = _heap(seed, count=300, spread=15.0)
+    rng = np.random.default_rng(seed)
+    a, b = np.triu_indices(len(polygons), 1)
+    pick = rng.random(len(a)) < 0.3
+    a, b = a[pick], b[pick]
+    planes = rng.standard_normal((len(polygons), 3))
+    planes[rng.random(len(polygons)) < 0.01, 1] = np.nan
+    corners = np.zeros(polygons.shape[:2] + (3,))
+
+    def constraints():
+        return visibility._pair_constraints(corners, polygons, lambda c: c[..., 2], a, b, 1e-9)
+
+    monkeypatch.setattr(visibility, "depth_planes", lambda screen, depths: planes[np.unique(np.concatenate([a, b]))])
+    reference, compiled = both(monkeypatch, constraints)
+    assert spans == [len(a)]
+    assert len(reference[0]) > 1000 and len(reference[2]) > 100           # many constraints, many crossings
+    for expected, got in zip(reference[:2], compiled[:2]):
+        assert np.array_equal(got, expected)
+    assert reference[2] == compiled[2]
+    # and the spans themselves, against numpy's clip and depths
+    flat = np.ascontiguousarray(polygons)
+    overlap = visibility._clip_convex(flat[a], flat[b])
+    difference = visibility._depth_at(planes[a], overlap) - visibility._depth_at(planes[b], overlap)
+    high, low = visibility_kernels.depth_spans(flat, planes, a, b)
+    assert np.array_equal(high, difference.max(axis=1), equal_nan=True)
+    assert np.array_equal(low, difference.min(axis=1), equal_nan=True)
+    assert np.isnan(high).any()
+
+
 def test_the_switch(monkeypatch):
     monkeypatch.setenv("SVGFACETS_KERNELS", "numpy")
     assert hidden.kernels(10 ** 9) is None
@@ -124,6 +174,7 @@ def test_the_switch(monkeypatch):
     monkeypatch.setenv("SVGFACETS_KERNELS", "auto")
     assert hidden.kernels(hidden.KERNEL_PAIRS) is kernels
     assert hidden.kernels(hidden.KERNEL_PAIRS_LOADED - 1) is None       # too small even when loaded
+    assert hidden.kernels(hidden.KERNEL_PAIRS, "visibility_kernels") is visibility_kernels
     monkeypatch.setenv("SVGFACETS_KERNELS", "fast")
     with pytest.raises(ValueError, match="numpy, numba or auto"):
         hidden.kernels(1)

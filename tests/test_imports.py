@@ -16,8 +16,8 @@ must wait: the CLI's per-command imports and the notebook hooks of
 ``Scene`` (``_repr_svg_``, ``_repr_png_``, ``_repr_mimebundle_``), which
 hand the scene to :class:`svgfacets.figures.Figure`: ``figures`` imports
 the renderer, which imports ``scene``; and the compiled kernels
-(``hidden_kernels``, numba), which ``hidden`` loads only for a stage big
-enough to pay for them.
+(``hidden_kernels``, ``visibility_kernels``, numba), which ``hidden.kernels``
+loads only for a stage big enough to pay for them.
 """
 
 from __future__ import annotations
@@ -34,14 +34,14 @@ LAYERS = {
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values", "reads"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
-                 "visibility", "hidden", "hidden_kernels", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
+                 "visibility", "visibility_kernels", "hidden", "hidden_kernels", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render",
                  "figures", "coloring", "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
 }
 RANK = {name: rank for rank, layer in enumerate(LAYERS.values()) for name in layer}
 #: (module, imported) pairs allowed inside functions.
-LATE = {("scene", "figures"), ("cli", "measure"), ("hidden", "hidden_kernels")}
+LATE = {("scene", "figures"), ("cli", "measure"), ("hidden", "hidden_kernels"), ("hidden", "visibility_kernels")}
 
 
 def modules() -> dict[str, Path]:
