@@ -1,4 +1,4 @@
-"""The compiled subtraction (svgfacets/hidden_kernels.py, numba) against the numpy path.
+"""The compiled kernels (svgfacets/hidden_kernels.py, visibility_kernels.py; numba) against the numpy path.
 
 Run from the repository root, with numba installed (``pip install -e '.[fast]'``)::
 
@@ -13,8 +13,9 @@ Measures, and writes to ``benchmarks/kernels.md`` (progress to stderr):
    ``SVGFACETS_KERNELS=numpy``, ``numba`` and ``auto``, in interleaved
    rounds (every model and mode once per round, same order), medians of
    ``--runs`` rounds. Per run: the process's wall time (what a user waits,
-   numba's load included), the render's own time, and the time of the
-   visible-part stage (``hidden.visible_parts``). In ``numba`` runs the
+   numba's load included), the render's own time, and the times of the
+   visible-part stage (``hidden.visible_parts``) and of the pair
+   constraints (``visibility._pair_constraints``). In ``numba`` runs the
    kernels are loaded before the render (timed apart: "load"), so that the
    stage time is the kernel's own; ``auto`` runs load them only if the stage
    asks. The SVG's SHA-256 of every run must be the same in all modes.
@@ -65,24 +66,30 @@ if os.environ["SVGFACETS_KERNELS"] == "numba":      # load the kernels first, ti
     square = np.array([[[0, 0], [4, 0], [4, 4], [0, 4.]], [[1, 1], [5, 1], [5, 5], [1, 5.]]])
     k.held(square, np.array([0]), np.array([1]))
     k.subtract_all(square, np.array([0]), np.array([0, 0]), np.array([1, 0]), np.array([1]), 1e-6, 64)
+    from svgfacets import visibility_kernels as v
+    v.depth_spans(square, np.zeros((2, 3)), np.array([0]), np.array([1]))
     load = time.perf_counter() - t
-from svgfacets import cli, hidden
-stage, pairs = [], []
-visible_parts, kernels = hidden.visible_parts, hidden.kernels
-def timed(*args, **kwargs):
-    t = time.perf_counter()
-    result = visible_parts(*args, **kwargs)
-    stage.append(time.perf_counter() - t)
-    return result
-def counted(size):
-    pairs.append(size)
-    return kernels(size)
-hidden.visible_parts, hidden.kernels = timed, counted
+from svgfacets import cli, hidden, visibility
+stage, constraints, pairs = [], [], []
+visible_parts, pair_constraints, kernels = hidden.visible_parts, visibility._pair_constraints, hidden.kernels
+def timer(function, times):
+    def timed(*args, **kwargs):
+        t = time.perf_counter()
+        result = function(*args, **kwargs)
+        times.append(time.perf_counter() - t)
+        return result
+    return timed
+def counted(size, name="hidden_kernels"):
+    if name == "hidden_kernels":
+        pairs.append(size)
+    return kernels(size, name)
+hidden.visible_parts, hidden.kernels = timer(visible_parts, stage), counted
+visibility._pair_constraints, visibility.kernels = timer(pair_constraints, constraints), counted
 out = sys.argv[2]
 t = time.perf_counter()
 cli.main(["render", sys.argv[1], "-o", out])
 render = time.perf_counter() - t
-print(json.dumps({"render": render, "stage": sum(stage), "pairs": pairs, "load": load,
+print(json.dumps({"render": render, "stage": sum(stage), "constraints": sum(constraints), "pairs": pairs, "load": load,
                   "compiled": "svgfacets.hidden_kernels" in sys.modules,
                   "sha": hashlib.sha256(open(out, "rb").read()).hexdigest(),
                   "in_process": time.perf_counter() - started}))
@@ -111,6 +118,9 @@ k.held(square, np.array([0]), np.array([1]))
 step("first call of held")
 k.subtract_all(square, np.array([0]), np.array([0, 0]), np.array([1, 0]), np.array([1]), 1e-6, 64)
 step("first call of subtract_all")
+from svgfacets import visibility_kernels as v
+v.depth_spans(square, np.zeros((2, 3)), np.array([0]), np.array([1]))
+step("first call of depth_spans")
 print(json.dumps({"steps": steps, "cache": type(k.subtract_all._cache).__name__}))
 """
 
@@ -252,7 +262,7 @@ def main():
         steps = compiled["steps"]
         lines += ["As user `nobody` (the package folder and `HOME` not writable, no `NUMBA_CACHE_DIR`): "
                   f"numba finds no cache folder, the kernels use `{compiled['cache']}` and compile in the process "
-                  f"({steps['first call of held'][0] + steps['first call of subtract_all'][0]:.1f} s); "
+                  f"({sum(v[0] for n, v in steps.items() if n.startswith('first call')):.1f} s); "
                   f"`svgfacets render {model}.obj` there gives "
                   + ("the same bytes with `SVGFACETS_KERNELS=numba` as with `numpy`."
                      if shas["numpy"] == shas["numba"] else "DIFFERENT bytes with numba and numpy."), ""]
@@ -271,18 +281,21 @@ def main():
     lines += ["## Renders", "",
               f"`SVGFACETS_KERNELS=MODE svgfacets render MODEL.obj -o out.svg`, a fresh process per run, medians of "
               f"{args.runs} interleaved rounds, seconds. *stage*: `visible_parts` (the subtraction and its setup); "
+              "*constraints*: `visibility._pair_constraints` (each overlapping pair's overlap and depth span); "
               "*render*: the render's own time; *process*: the whole command, imports and numba's load included "
               "(*load*: the kernels loaded from the cache before the render, in `numba` runs).", "",
-              "| model | pairs | stage numpy | stage numba | stage x | render numpy | render numba | "
-              "process numpy | process numba (load) | process auto | auto ran | same SVG bytes |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "| model | pairs | stage numpy | stage numba | stage x | constraints numpy | constraints numba | "
+              "render numpy | render numba | process numpy | process numba (load) | process auto | auto ran | "
+              "same SVG bytes |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for model in args.models:
         np_rows, nb_rows, au_rows = rows[model, "numpy"], rows[model, "numba"], rows[model, "auto"]
         shas = {r["sha"] for mode in MODES for r in rows[model, mode]}
         stage_np, stage_nb = median(np_rows, "stage"), median(nb_rows, "stage")
         lines.append(
             f"| {model} | {', '.join(f'{p:,}' for p in np_rows[0]['pairs'])} | {stage_np:.3f} | {stage_nb:.3f} | "
-            f"{stage_np / stage_nb:.0f}x | {median(np_rows, 'render'):.2f} | {median(nb_rows, 'render'):.2f} | "
+            f"{stage_np / stage_nb:.0f}x | {median(np_rows, 'constraints'):.3f} | {median(nb_rows, 'constraints'):.3f} | "
+            f"{median(np_rows, 'render'):.2f} | {median(nb_rows, 'render'):.2f} | "
             f"{median(np_rows, 'wall'):.2f} | {median(nb_rows, 'wall'):.2f} ({median(nb_rows, 'load'):.2f}) | "
             f"{median(au_rows, 'wall'):.2f} | {'numba' if au_rows[0]['compiled'] else 'numpy'} | "
             f"{'yes' if len(shas) == 1 else 'NO: ' + str(len(shas)) + ' different'} |")
