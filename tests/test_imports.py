@@ -16,7 +16,9 @@ must wait: the CLI's per-command imports (so that ``svgfacets --version``
 loads no numpy: tests/test_startup.py) and the notebook hooks of
 ``Scene`` (``_repr_svg_``, ``_repr_png_``, ``_repr_mimebundle_``), which
 hand the scene to :class:`svgfacets.figures.Figure`: ``figures`` imports
-the renderer, which imports ``scene``.
+the renderer, which imports ``scene``; and the compiled kernels
+(``hidden_kernels``, ``visibility_kernels``, numba), which ``hidden.kernels``
+loads only for a stage big enough to pay for them.
 """
 
 from __future__ import annotations
@@ -33,14 +35,16 @@ LAYERS = {
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values", "reads"},
     "description": {"elements", "shapes", "scene", "schema"},
     "pipeline": {"units", "facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
-                 "visibility", "hidden", "shadow", "layers", "svg", "sightlines", "strokes", "writer", "render", "paint",
+                 "visibility", "visibility_kernels", "hidden", "hidden_kernels", "shadow", "layers", "svg", "sightlines",
+                 "strokes", "writer", "render", "paint",
                  "figures", "coloring", "colorbar", "translucency"},
     "around": {"animation", "measure", "testing", "batch", "sphinxext"},
     "cli": {"cli", "__main__"},
 }
 RANK = {name: rank for rank, layer in enumerate(LAYERS.values()) for name in layer}
 #: (module, imported) pairs allowed inside functions.
-LATE = {("scene", "figures")} | {("cli", module) for layer in LAYERS.values() for module in layer}
+LATE = {("scene", "figures"), ("hidden", "hidden_kernels"), ("hidden", "visibility_kernels")} | \
+    {("cli", module) for layer in LAYERS.values() for module in layer}
 
 
 def modules() -> dict[str, Path]:
