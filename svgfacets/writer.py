@@ -42,7 +42,7 @@ def check_output(path) -> Path:
     return target
 
 
-def check_folder(path, what: str = "output folder") -> Path:
+def check_folder(path) -> Path:
     """Refuse, before any work, a folder that files cannot be written into: a file in its
     place, or a folder (or the nearest existing parent it would be made in) that is not writable."""
     folder = Path(path)
@@ -80,6 +80,13 @@ def check_raster(width: float, height: float, scale: float = 1.0) -> None:
 _SVG_SIZE = re.compile(r'<svg\b[^>]*?\bheight="([\d.]+)"[^>]*?\bwidth="([\d.]+)"')
 
 
+def _check_png_of(svg_text: str, scale: float) -> None:
+    """:func:`check_raster` for the size the SVG's root gives (svgfacets writes height, then width)."""
+    size = _SVG_SIZE.search(svg_text[:4096])
+    if size:
+        check_raster(float(size.group(2)), float(size.group(1)), scale)
+
+
 def encode(svg_text: str, suffix: str, scale: float = 1.0) -> bytes:
     """The bytes of ``svg_text`` in the format named by ``suffix``."""
     data = svg_text.encode("utf-8")
@@ -87,9 +94,7 @@ def encode(svg_text: str, suffix: str, scale: float = 1.0) -> bytes:
         return data
     import cairosvg  # lazily: only PNG/PDF export and rasterised checks need it
     if suffix == ".png":
-        size = _SVG_SIZE.search(svg_text[:4096])
-        if size:
-            check_raster(float(size.group(2)), float(size.group(1)), scale)
+        _check_png_of(svg_text, scale)
         return cairosvg.svg2png(bytestring=data, scale=scale)
     return cairosvg.svg2pdf(bytestring=data)
 
@@ -106,9 +111,8 @@ def write_output(svg_text: str, path, scale: float = 1.0, painter=None) -> Path:
     if painter is None or suffix == ".svg":
         payload = encode(svg_text, suffix, scale)
     else:
-        size = _SVG_SIZE.search(svg_text[:4096])
-        if size and suffix == ".png":
-            check_raster(float(size.group(2)), float(size.group(1)), scale)
+        if suffix == ".png":
+            _check_png_of(svg_text, scale)
         payload = painter(suffix)
     write_atomic(target, payload)
     return target
