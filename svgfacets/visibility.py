@@ -314,32 +314,38 @@ def _bsp(polygons, normals, eye, tolerance, minimum_area, out_polygons, out_owne
         out_polygons.append(polygons[0][0])
         out_owners.append(polygons[0][1])
         return
+    # Every corner's signed distance to a plane, for all the polygons at once: one row of
+    # corners, each polygon's from starts[j] on (np.maximum.reduceat takes each one's span).
+    points = np.concatenate([polygon for polygon, _ in polygons])
+    starts = np.cumsum([0] + [len(polygon) for polygon, _ in polygons[:-1]])
+
+    def distances(normal, origin):
+        d = (points - origin) @ normal
+        return d, np.maximum.reduceat(d, starts), np.minimum.reduceat(d, starts)
+
     # The splitter that cuts the fewest others (ties: the first).
     best, best_cuts = 0, None
     for i, (polygon, owner) in enumerate(polygons[:16]):
-        n, p0 = normals[owner], polygon[0]
-        cuts = 0
-        for other, _ in polygons:
-            d = (other - p0) @ n
-            if d.max() > tolerance and d.min() < -tolerance:
-                cuts += 1
+        _, high, low = distances(normals[owner], polygon[0])
+        cuts = int(np.count_nonzero((high > tolerance) & (low < -tolerance)))
         if best_cuts is None or cuts < best_cuts:
             best, best_cuts = i, cuts
     splitter, owner = polygons[best]
     n, p0 = normals[owner], splitter[0]
+    d_all, high, low = distances(n, p0)
+    ends = np.append(starts[1:], len(points))
     front, back, coplanar = [], [], [(splitter, owner)]
     for i, (polygon, who) in enumerate(polygons):
         if i == best:
             continue
-        d = (polygon - p0) @ n
-        if d.max() <= tolerance and d.min() >= -tolerance:
+        if high[i] <= tolerance and low[i] >= -tolerance:
             coplanar.append((polygon, who))
-        elif d.min() >= -tolerance:
+        elif low[i] >= -tolerance:
             front.append((polygon, who))
-        elif d.max() <= tolerance:
+        elif high[i] <= tolerance:
             back.append((polygon, who))
         else:
-            ahead, behind = _split(polygon, d, tolerance)
+            ahead, behind = _split(polygon, d_all[starts[i]:ends[i]], tolerance)
             if _area(ahead) > minimum_area:
                 front.append((ahead, who))
             if _area(behind) > minimum_area:
