@@ -71,6 +71,20 @@ def _dash(value, key: str):
     return tuple(number(v, f"{key}[{i}]", low=0, low_open=True, high=10_000) for i, v in enumerate(value))
 
 
+def _ends(value, key: str, params: dict) -> tuple[float, float]:
+    """``[start, end]`` of a curve's ``t``: numbers, or formulas of the params such as ``"4*pi"``
+    (as a parametric surface's ``u`` and ``v`` take them)."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
+        return vector(value, key, 2)                      # its message: a list of 2 numbers
+    ends = []
+    for i, item in enumerate(value):
+        where = f"{key}[{i}]"
+        if isinstance(item, str):
+            item = float(evaluate_finite(as_function(item, (), params, where), where))
+        ends.append(number(item, where))
+    return ends[0], ends[1]
+
+
 def _points(value, key: str) -> np.ndarray:
     """``(n, 3)`` finite points from a list of [x, y, z] or an array."""
     value = no_masks(value, key)
@@ -121,7 +135,8 @@ class Line(Stroke):
     x: Formula | Callable | None = None
     y: Formula | Callable | None = None
     z: Formula | Callable | None = None
-    t: Vec2 = (0.0, 1.0)
+    t: tuple[float | Annotated[str, Meaning('a formula of the params, such as "4*pi"')],
+             float | Annotated[str, Meaning('a formula of the params, such as "4*pi"')]] = (0.0, 1.0)
     samples: Annotated[int, Bounds(2, 1_000_000)] = 200
     params: dict[str, float] | None = None
     arrow: Literal[ARROWS] = "none"
@@ -141,16 +156,16 @@ class Line(Stroke):
             missing = [name for name in ("x", "y", "z") if getattr(self, name) is None]
             raise SceneError("points", f"is missing: give points, or the curve's x, y and z formulas of t "
                                        f"({', '.join(missing)} missing)")
-        start, end = vector(self.t, "t", 2)
-        if not end != start:
-            raise SceneError("t", f"must be [start, end] with end != start, got [{start}, {end}]")
-        _set(self, "t", (start, end))
-        _set(self, "samples", checked(self, "samples"))
         params = {name: number(v, f"params.{name}") for name, v in (self.params or {}).items()} \
             if isinstance(self.params or {}, dict) else None
         if params is None:
             raise SceneError("params", f"must be a table of name = number, got {self.params!r}")
         _set(self, "params", params)
+        start, end = _ends(self.t, "t", params)
+        if not end != start:
+            raise SceneError("t", f"must be [start, end] with end != start, got [{start}, {end}]")
+        _set(self, "t", (start, end))
+        _set(self, "samples", checked(self, "samples"))
         _set(self, "_curve", self._sample())       # fails now, naming the key, if a formula does
         for name in ("x", "y", "z"):                # arrays kept as tuples: lines compare and hash
             if not isinstance(getattr(self, name), (str, Callable)):

@@ -9,6 +9,8 @@ nothing of the sweep in :mod:`svgfacets.sightlines`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -344,3 +346,20 @@ def test_point_classes_are_exact_equality():
     label = sightlines._point_classes(points)
     same = (points[:, None, :] == points[None, :, :]).all(axis=2)
     assert np.array_equal(label[:, None] == label[None, :], same)
+
+
+def test_a_curve_takes_t_as_formulas_of_its_params_as_a_surface_takes_u():
+    """[[line]] t = [0, "4*pi"] as parametric u = [0, "2*pi"]: the same curve as the numbers."""
+    from svgfacets.scene import scene_from_dict
+
+    spiral = {"x": "cos(t)", "y": "sin(t)", "z": "t / 10", "samples": 64}
+    by_formula = scene_from_dict({"line": [{**spiral, "t": [0, "4*pi"]}]}).marks[0]
+    by_number = scene_from_dict({"line": [{**spiral, "t": [0, 4 * math.pi]}]}).marks[0]
+    assert by_formula.t == by_number.t == (0.0, 4 * math.pi)
+    assert np.array_equal(by_formula._curve, by_number._curve)
+    with_params = svgfacets.Line(**spiral, t=["-a*pi", "a*pi"], params={"a": 2})
+    assert with_params.t == (-2 * math.pi, 2 * math.pi)
+    with pytest.raises(svgfacets.SceneError, match=r"^t\[1\]: function '__import__' is not allowed"):
+        svgfacets.Line(**spiral, t=[0, "__import__('os')"])
+    with pytest.raises(svgfacets.SceneError, match=r"^t\[0\]: name 'x' is not allowed"):
+        svgfacets.Line(**spiral, t=["x", 1])
