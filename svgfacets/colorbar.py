@@ -81,17 +81,19 @@ def nice_ticks(low: float, high: float, count: int) -> list[float]:
 def tick_labels(values, explicit: bool) -> list[str]:
     """Tick values as text: all with the fewest decimals that write each exactly (as
     matplotlib's ``0.00 0.25 0.50``), or ``%g`` for lists given and for very large or small
-    magnitudes."""
+    magnitudes; negatives with the minus sign U+2212, as the axes' ticks
+    (:func:`svgfacets.elements.tick_text`)."""
     if not values:
         return []
     biggest = max(abs(v) for v in values)
     if explicit or biggest >= 1e5 or (biggest and biggest < 1e-3):
-        return [_g(v) for v in values]
+        return [_g(v).replace("-", "\u2212") for v in values]
     for decimals in range(0, 7):
         texts = [f"{v:.{decimals}f}" for v in values]
         if all(abs(float(t) - v) <= 1e-9 * max(1.0, biggest) for t, v in zip(texts, values)):
             break
-    return [t[1:] if t.startswith("-") and float(t) == 0 else t for t in texts]      # no "-0.00"
+    texts = [t[1:] if t.startswith("-") and float(t) == 0 else t for t in texts]      # no "-0.00"
+    return [t.replace("-", "\u2212") for t in texts]       # the minus sign, as the axes' ticks write it
 
 
 def _g(value: float) -> str:

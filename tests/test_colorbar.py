@@ -62,7 +62,7 @@ def test_ticks_lie_where_the_range_maps_their_values(position):
         expected = (W - length) / 2 + length * t
         assert np.abs(marks[:, 0] - expected).max() <= 0.05 and np.array_equal(marks[:, 0], marks[:, 2])
         assert np.all(marks[:, 1] >= H if position == "bottom" else marks[:, 1] <= 0)
-    assert [text for _, _, text, _ in labels(text)] == ["-2", "-1", "0", "0.5", "3"]
+    assert [text for _, _, text, _ in labels(text)] == ["\u22122", "\u22121", "0", "0.5", "3"]
 
 
 def test_the_svg_grows_by_the_bar_and_the_figure_keeps_its_place():
@@ -110,7 +110,7 @@ def test_nice_ticks_and_their_labels():
         steps = np.diff(ticks)
         assert np.allclose(steps, steps[0]) if len(steps) else True
     assert tick_labels([0.0, 0.25, 0.5], False) == ["0.00", "0.25", "0.50"]
-    assert tick_labels([-0.5, -0.0, 0.5], False) == ["-0.5", "0.0", "0.5"]
+    assert tick_labels([-0.5, -0.0, 0.5], False) == ["\u22120.5", "0.0", "0.5"]      # U+2212, as the axes
     assert tick_labels([-0.0, 5.0, 10.0], False) == ["0", "5", "10"]
     assert tick_labels([0.0, 2e6, 4e6], False) == ["0", "2e+06", "4e+06"]
 
