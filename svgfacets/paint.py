@@ -48,6 +48,7 @@ def encode(picture: Picture, suffix: str, scale: float = 1.0) -> bytes:
     context.scale(factor / picture.units, factor / picture.units)
     context.translate(left * picture.units, top * picture.units)
     _draw(cairo, context, picture, vector=suffix == ".pdf")
+    context._check_status()              # the calls made straight to cairo's library (_layer)
     if suffix == ".png":
         surface.write_to_png(out)
     surface.finish()
@@ -145,17 +146,22 @@ def _facets(cairo, ctx, layers, silhouette: str, s: int, grouped: bool) -> None:
 def _layer(ctx, layer, path, s: int, inherited: float | None) -> None:
     """One facet path (``path``: its data, prepared or as text): its fill, and its stroke at its own
     width, or at the ``<use>``'s ``inherited`` width (``None``: the exact drawing, whose inherited
-    strokes are hidden)."""
+    strokes are hidden). The calls go to cairo's library straight (cairocffi's wrappers check the
+    status after each one; :func:`encode` checks it once, at the end): this runs for every path."""
+    from cairocffi import cairo as library
+
     width = layer.width * s if layer.width is not None else inherited
     _path(ctx, path)
     stroke = layer.stroke if width else None
+    pointer = ctx._pointer
     if layer.fill:
-        _fill(ctx, layer.fill, preserve=bool(stroke))
+        library.cairo_set_source_rgb(pointer, *_rgb(layer.fill))
+        (library.cairo_fill_preserve if stroke else library.cairo_fill)(pointer)
     if stroke:
-        ctx.set_line_width(width)
-        ctx.set_source_rgb(*_rgb(stroke))
-        ctx.stroke()
-    ctx.new_path()
+        library.cairo_set_line_width(pointer, width)
+        library.cairo_set_source_rgb(pointer, *_rgb(stroke))
+        library.cairo_stroke(pointer)
+    library.cairo_new_path(pointer)
 
 
 def _overlay(cairo, ctx, marks, captions, s: int) -> None:
