@@ -9,7 +9,7 @@ it, so they may differ where antialiasing meets an edge; no pixel may
 differ by more than :data:`MOST_LEVELS`, and at most :data:`AT_EDGES` of
 the pixels by more than :data:`FEW_LEVELS` (measured: at most 0.27 % and 36
 levels, on 23-globe, over the 39 still figures). The PDF keeps every path a
-vector: no image in it, and poppler's raster of it shows the same picture.
+vector: no image in it, and poppler shows it as it shows cairosvg's PDF of the SVG.
 """
 
 from __future__ import annotations
@@ -79,17 +79,25 @@ def test_render_writes_the_painted_png_and_pdf(tmp_path):
 
 
 @pytest.mark.skipif(shutil.which("pdftoppm") is None, reason="poppler's pdftoppm is not installed")
-def test_the_painted_pdf_shows_the_picture(tmp_path):
-    scene = sf.load_scene(REPO / "gallery" / "03-seed-figure.toml")
+@pytest.mark.parametrize("name", ["03-seed-figure", "44-data-plot"])         # the second: text, a colour bar
+def test_the_painted_pdf_shows_what_cairosvgs_pdf_of_the_svg_shows(tmp_path, name):
+    """Both PDFs through the same viewer (poppler's pdftoppm at 72 dpi: 1 px = 0.75 pt = 0.75
+    pixel): they differ where antialiasing meets an edge, no more (measured on the data plot:
+    0.03 % of the pixels beyond 32 levels; poppler against cairosvg's PNG differs on 1.5 % for
+    both PDFs alike, its text and edges its own)."""
+    scene = sf.load_scene(REPO / "gallery" / f"{name}.toml")
     pic = picture(scene)
-    (tmp_path / "a.pdf").write_bytes(paint.encode(pic, ".pdf"))
-    subprocess.run(["pdftoppm", "-png", "-r", "72", "-singlefile", str(tmp_path / "a.pdf"), str(tmp_path / "p")],
-                   check=True, timeout=120)
-    shown = pixels((tmp_path / "p.png").read_bytes())
-    reference = pixels(encode(XML_HEADER + svg.to_svg(pic), ".png", 0.75))        # 1 px = 0.75 pt = 0.75 px at 72 dpi
-    assert shown.shape == reference.shape
-    levels = np.abs(shown[..., :3] - reference[..., :3]).max(axis=2)
-    assert (levels > 32).mean() < 0.01, float((levels > 32).mean())
+    shown = {}
+    for who, pdf in (("painted", paint.encode(pic, ".pdf")), ("cairosvg", encode(XML_HEADER + svg.to_svg(pic), ".pdf"))):
+        (tmp_path / f"{who}.pdf").write_bytes(pdf)
+        subprocess.run(["pdftoppm", "-png", "-r", "72", "-singlefile", str(tmp_path / f"{who}.pdf"),
+                        str(tmp_path / who)], check=True, timeout=120)
+        shown[who] = pixels((tmp_path / f"{who}.png").read_bytes())
+    assert shown["painted"].shape == shown["cairosvg"].shape
+    levels = np.abs(shown["painted"][..., :3] - shown["cairosvg"][..., :3]).max(axis=2)
+    assert levels.max() <= MOST_LEVELS and (levels > 32).mean() < 0.001, float((levels > 32).mean())
+    ink = (np.abs(shown["painted"][..., :3] - shown["painted"][0, 0, :3]).max(axis=2) > FEW_LEVELS).mean()
+    assert ink > 0.05                                        # the viewer showed a picture
 
 
 def test_path_data_of_every_command_is_painted_as_cairosvg_paints_it():
