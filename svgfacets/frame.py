@@ -133,7 +133,10 @@ def prepare(scene) -> Frame:
     normal = np.where(away[:, None], -world.normal, world.normal)
     # Each shape's rule for facets turned away from the light (unlit = "auto").
     clamp = np.array([clamped(scene.light, s) for s in scene.shapes], dtype=bool)[world.shape]
-    world = world.replace(normal=normal, index=shade(normal, scene.light, view.eye_directions(world.corners), clamp))
+    # Colour by value is lit by ambient and diffuse alone: a specular patch would whiten whole facets.
+    specular = np.array([s.color_by is None for s in scene.shapes], dtype=bool)[world.shape]
+    world = world.replace(normal=normal, index=shade(normal, scene.light, view.eye_directions(world.corners), clamp,
+                                                     specular))
     palette, index, palettes, ranges = color(scene, world, k)
     world = world.replace(palette=palette, index=index)
     facets = in_view(world, away, view, size)

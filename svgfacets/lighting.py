@@ -17,7 +17,7 @@ def clamped(light, shape) -> bool:
     return rule == "ambient"
 
 
-def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray:
+def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None, specular=True) -> np.ndarray:
     """Ramp index per facet.
 
     Parameters
@@ -37,6 +37,10 @@ def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray
         ``light.unlit`` alone (``"auto"`` then means the seed's
         ``"background"``); :func:`svgfacets.frame.prepare` passes each
         facet's shape's rule (:func:`clamped`).
+    specular : bool or (n,) bool, optional
+        Facets that get the specular patch (default all). Colour by value
+        gets none (:func:`svgfacets.frame.prepare`): a flat patch per facet
+        whitens whole triangles of a data surface, and its colour is the data's.
 
     Returns
     -------
@@ -60,7 +64,7 @@ def shade(normals: np.ndarray, light, eye: np.ndarray, clamp=None) -> np.ndarray
     mirror = reflected @ eye if np.ndim(eye) == 1 else np.einsum("ij,ij->i", reflected, eye)
     threshold = light.specular_threshold
     gain = light.specular_gain / max(1.0 - threshold, 1e-12)
-    lit = (cosine > 0) & (mirror > threshold) & (index >= light.background_index)
+    lit = np.asarray(specular, dtype=bool) & (cosine > 0) & (mirror > threshold) & (index >= light.background_index)
     index = np.where(lit, _trunc(index + (mirror - threshold) * gain), index)
     index = np.where(~clamp & (index < light.background_index), light.background_index, index)
     return np.clip(index, 0, 255).astype(np.int64)

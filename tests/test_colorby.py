@@ -304,3 +304,27 @@ def test_the_zbuffer_oracle_checks_a_figure_with_a_colour_bar():
                      canvas=sf.Canvas(width=140, height=110), colorbar=sf.Colorbar())
     wrong, checked = wrong_pixels_against_zbuffer(scene)
     assert wrong == 0 and checked > 600
+
+
+def test_lit_colour_by_value_has_no_specular_patch():
+    """lit = true on data coloured by value: ambient + diffuse * cos alone (matplotlib's shaded
+    surfaces have no highlight either), while the same surface in a ramp keeps the seed's
+    specular patch. Checked against the seed's formula computed here from the frame's normals."""
+    x = np.linspace(-1, 1, 16)
+    xs, ys = np.meshgrid(x, x)
+    z = 0.4 * np.sin(2 * xs) * np.cos(2 * ys)
+    light = sf.Light()
+    direction = np.asarray(light.direction, dtype=float)
+
+    def frame(**colour):
+        return sf.prepare(sf.Scene([sf.grid(z=z, x=x, y=x, lit=True, **colour)], light=light))
+
+    for facets, specular in ((frame(color_by="values", values=z, colormap="viridis").facets, False),
+                             (frame().facets, True)):
+        cosine = facets.normal @ direction
+        plain = np.trunc(np.round(light.ambient + light.diffuse * np.maximum(cosine, 0.0), 9))
+        plain = np.clip(np.maximum(plain, 0), 0, 255)
+        if specular:
+            assert (facets.index > plain).sum() > 0                # the seed's highlight is there
+        else:
+            assert np.array_equal(facets.index, plain.astype(np.int64))
