@@ -22,12 +22,11 @@ whole, in order. :func:`seen_parts` applies it to a batch of the pipeline.
 
 from __future__ import annotations
 
-import os
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+from .compiled import KERNEL_PAIRS, KERNEL_PAIRS_LOADED, kernels  # noqa: F401  (hidden.kernels, as before)
 from .geometry import following, inward_halfplanes, pack_front, pad_corners, signed_area2, split_halfspace, trim_repeats
 from .pairs import overlap_pairs
 
@@ -40,13 +39,6 @@ MAX_PIECES = 64
 MAX_OCCLUDERS_CLIPPED = 64
 #: The states :func:`visible_parts` gives.
 WHOLE, CLIPPED, HIDDEN = 0, 1, 2
-#: With ``SVGFACETS_KERNELS=auto`` (the default), the subtraction runs
-#: compiled (:mod:`svgfacets.hidden_kernels`, numba) from this many
-#: occluding pairs on, where it saves more than loading numba costs (about
-#: 1 s in a fresh process: benchmarks/kernels.md) ...
-KERNEL_PAIRS = 50_000
-#: ... or from this many once an earlier stage of the process has loaded it.
-KERNEL_PAIRS_LOADED = 1_000
 
 
 @dataclass(frozen=True)
@@ -259,37 +251,6 @@ def visible_parts(polygons: np.ndarray, candidates: np.ndarray, unit: float = 1.
     state[clipped] = CLIPPED
     apart |= (state != WHOLE) & ~unusable
     return state, pieces, owner, apart
-
-
-def kernels(size, name="hidden_kernels"):
-    """The compiled kernels for a stage of ``size`` pairs, or None for the numpy code.
-
-    ``name`` is the kernels' module: ``hidden_kernels`` (the subtraction
-    here, ``size`` its occluding pairs) or ``visibility_kernels`` (the pair
-    constraints of :mod:`svgfacets.visibility`).
-
-    ``SVGFACETS_KERNELS`` chooses: ``numpy``, ``numba`` (an error if numba is
-    missing), or ``auto`` (the default): numba when it is installed and
-    ``size`` is at least :data:`KERNEL_PAIRS` (:data:`KERNEL_PAIRS_LOADED`
-    when the kernels are loaded already). Both give the same bytes; the
-    numpy functions are the reference.
-    """
-    choice = os.environ.get("SVGFACETS_KERNELS", "auto").strip().lower() or "auto"
-    if choice not in ("numpy", "numba", "auto"):
-        raise ValueError(f"SVGFACETS_KERNELS is numpy, numba or auto, not {choice!r}")
-    loaded = sys.modules.get(__name__.rpartition(".")[0] + ".hidden_kernels")
-    if choice == "numpy" or (choice == "auto" and size < (KERNEL_PAIRS_LOADED if loaded else KERNEL_PAIRS)):
-        return None
-    try:
-        if name == "visibility_kernels":
-            from . import visibility_kernels as module
-        else:
-            from . import hidden_kernels as module
-    except ImportError as error:
-        if choice == "numba":
-            raise ImportError(f"SVGFACETS_KERNELS=numba needs numba ({error}): pip install 'svgfacets[fast]'") from None
-        return None
-    return module
 
 
 def _occluder_lists(back, front, held, limit, m):

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .compiled import kernels
 from .geometry import following, trim_repeats
 from .validate import environment_budget
 
@@ -91,6 +92,14 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
     if candidates is None:
         return None
     axes = _axes(points)
+    compiled = kernels(len(candidates[0]), "pairs_kernels")
+    if compiled is not None:                    # the same pairs, one candidate at a time (pairs_kernels.py)
+        a, b = compiled.settle(np.ascontiguousarray(points), np.ascontiguousarray(low), np.ascontiguousarray(high),
+                               *(np.ascontiguousarray(v) for v in axes),
+                               candidates[0].astype(np.int64), candidates[1].astype(np.int64), float(slack))
+        first, second = np.minimum(a, b), np.maximum(a, b)
+        order = np.lexsort((second, first))
+        return first[order], second[order]
     kept_a, kept_b = [], []
     for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
         a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]

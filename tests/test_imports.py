@@ -17,8 +17,8 @@ loads no numpy: tests/test_startup.py) and the notebook hooks of
 ``Scene`` (``_repr_svg_``, ``_repr_png_``, ``_repr_mimebundle_``), which
 hand the scene to :class:`svgfacets.figures.Figure`: ``figures`` imports
 the renderer, which imports ``scene``; and the compiled kernels
-(``hidden_kernels``, ``visibility_kernels``, numba), which ``hidden.kernels``
-loads only for a stage big enough to pay for them.
+(``hidden_kernels``, ``visibility_kernels``, ``pairs_kernels``, numba), which
+``compiled.kernels`` loads only for a stage big enough to pay for them.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ LAYERS = {
     "base": {"validate", "geometry", "outline", "colors", "expression", "meshtools", "meshfile", "grids", "heightfield",
              "datafile", "teapot_data", "colormaps", "colormap_tables", "values", "reads"},
     "description": {"elements", "shapes", "scene", "schema"},
-    "pipeline": {"units", "facets", "projection", "lighting", "tolerance", "frame", "pairs", "occlusion", "ordering",
+    "pipeline": {"units", "facets", "projection", "lighting", "tolerance", "frame", "pairs", "compiled", "pairs_kernels", "occlusion", "ordering",
                  "visibility", "visibility_kernels", "hidden", "hidden_kernels", "shadow", "layers", "svg", "sightlines",
                  "strokes", "writer", "render", "paint",
                  "figures", "coloring", "colorbar", "translucency"},
@@ -43,7 +43,8 @@ LAYERS = {
 }
 RANK = {name: rank for rank, layer in enumerate(LAYERS.values()) for name in layer}
 #: (module, imported) pairs allowed inside functions.
-LATE = {("scene", "figures"), ("hidden", "hidden_kernels"), ("hidden", "visibility_kernels")} | \
+LATE = {("scene", "figures"), ("compiled", "hidden_kernels"), ("compiled", "visibility_kernels"),
+        ("compiled", "pairs_kernels")} | \
     {("cli", module) for layer in LAYERS.values() for module in layer}
 
 
