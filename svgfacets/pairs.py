@@ -86,7 +86,15 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
     points = trim_repeats(screen.astype(np.float64))
     low, high = points.min(axis=1), points.max(axis=1)          # (n, 2) boxes
     tally = Tally(pair_budget()) if tally is None else tally
-    candidates = cell_candidates(low, high, slack, tally)
+    choice = _cell_choice(low, high, slack, tally)
+    candidates = None
+    if choice is not None:
+        compiled = kernels(choice[1], "pairs_kernels")
+        if compiled is not None:                # candidates made and settled cell by cell (pairs_kernels.py)
+            found = _compiled_cells(compiled, points, low, high, slack, choice[0], tally)
+            if found is not None:
+                return _in_order(*found)
+        candidates = _cell_pairs(low, high, slack, choice[0], tally)
     if candidates is None:
         candidates = sweep_candidates(low, high, slack, tally)
     if candidates is None:
@@ -94,12 +102,8 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
     axes = _axes(points)
     compiled = kernels(len(candidates[0]), "pairs_kernels")
     if compiled is not None:                    # the same pairs, one candidate at a time (pairs_kernels.py)
-        a, b = compiled.settle(np.ascontiguousarray(points), np.ascontiguousarray(low), np.ascontiguousarray(high),
-                               *(np.ascontiguousarray(v) for v in axes),
-                               candidates[0].astype(np.int64), candidates[1].astype(np.int64), float(slack))
-        first, second = np.minimum(a, b), np.maximum(a, b)
-        order = np.lexsort((second, first))
-        return first[order], second[order]
+        return _in_order(*compiled.settle(*_contiguous(points, low, high, axes), candidates[0].astype(np.int64),
+                                          candidates[1].astype(np.int64), float(slack)))
     kept_a, kept_b = [], []
     for start in range(0, len(candidates[0]), CHUNK):          # bounded memory for the tests
         a, b = candidates[0][start:start + CHUNK], candidates[1][start:start + CHUNK]
@@ -110,10 +114,52 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
         kept_b.append(b[together])
     if not kept_a:
         return empty
-    a, b = np.concatenate(kept_a).astype(np.int64), np.concatenate(kept_b).astype(np.int64)
+    return _in_order(np.concatenate(kept_a).astype(np.int64), np.concatenate(kept_b).astype(np.int64))
+
+
+def _in_order(a, b):
+    """Pairs as ``(first, second)``, ``first < second``, sorted."""
     first, second = np.minimum(a, b), np.maximum(a, b)
     order = np.lexsort((second, first))
     return first[order], second[order]
+
+
+def _contiguous(points, low, high, axes):
+    """The arrays the compiled test reads, one layout and dtype each (one compiled version)."""
+    return tuple(np.ascontiguousarray(v) for v in (points, low, high, *axes))
+
+
+def _cell_grid(low, high, slack, cell):
+    """Each box's first and last cell ``(first, last)``, ``(n, 2)`` int64, as
+    :func:`_cell_pairs` finds them, or ``None`` for a grid too large to help."""
+    first, last = np.floor(low / cell), np.floor((high - slack) / cell)
+    if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
+        return None                             # a grid that large is no help
+    first = first.astype(np.int64)
+    return first, np.maximum(last.astype(np.int64), first)
+
+
+def _compiled_cells(compiled, points, low, high, slack, cell, tally: Tally):
+    """:func:`_cell_pairs` and the test of its candidates in ``compiled`` (pairs_kernels):
+    the pairs, or ``None`` where the numpy code must go on (a grid of more
+    cells than it is worth a table of, or one over the budget: there
+    :func:`_cell_pairs` gives the same ``None`` and notes)."""
+    grid = _cell_grid(low, high, slack, cell)
+    if grid is None:
+        return None
+    first, last = grid
+    across = last - first + 1
+    records = int((across[:, 0] * across[:, 1]).sum())
+    columns = int(last[:, 0].max() - first[:, 0].min()) + 1
+    cells = (int(last[:, 1].max() - first[:, 1].min()) + 1) * columns
+    if records > tally.limit or cells > 16 * records + 1_000_000:
+        return None
+    sizes = compiled.cell_sizes(first, last, columns, cells)
+    total = int((sizes * (sizes - 1) // 2).sum())
+    if tally.over(max(total, records)):
+        return None
+    return compiled.cell_settle(first, last, columns, sizes, *_contiguous(points, low, high, _axes(points)),
+                                float(slack))
 
 
 def cell_candidates(low, high, slack, tally: Tally):
@@ -124,12 +170,20 @@ def cell_candidates(low, high, slack, tally: Tally):
     counted before any pair is made. Fewer are not always smaller cells: a
     box then lists itself in more cells.
     """
+    choice = _cell_choice(low, high, slack, tally)
+    return None if choice is None else _cell_pairs(low, high, slack, choice[0], tally)
+
+
+def _cell_choice(low, high, slack, tally: Tally):
+    """The side of :func:`cell_candidates`' cells and their cost (candidates and cell
+    records), or ``None`` if no grid stays in the budget."""
     extent = max(float(np.median(np.maximum(high - low, 0).max(axis=1))), slack, 1e-300)
     costs = {size: _cell_pairs(low, high, slack, size * extent, tally, count=True) for size in (2.0, 1.0, 0.5)}
     within = [size for size, cost in costs.items() if cost is not None]
     if not within:
         return None
-    return _cell_pairs(low, high, slack, min(within, key=costs.get) * extent, tally)
+    best = min(within, key=costs.get)
+    return best * extent, costs[best]
 
 
 def _cell_pairs(low, high, slack, cell, tally: Tally, count=False):
@@ -138,11 +192,10 @@ def _cell_pairs(low, high, slack, cell, tally: Tally, count=False):
     With ``count``, only how many candidates and cell records that makes.
     """
     n = len(low)
-    first, last = np.floor(low / cell), np.floor((high - slack) / cell)
-    if not (np.all(np.isfinite(first)) and np.all(np.isfinite(last))) or np.abs(np.r_[first.ravel(), last.ravel()]).max() > 2 ** 40:
-        return None                             # a grid that large is no help
-    first = first.astype(np.int64)
-    last = np.maximum(last.astype(np.int64), first)
+    grid = _cell_grid(low, high, slack, cell)
+    if grid is None:
+        return None
+    first, last = grid
     across = last - first + 1                                    # (n, 2) cells per axis
     per_facet = across[:, 0] * across[:, 1]
     records = int(per_facet.sum())

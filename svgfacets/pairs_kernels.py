@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hidden_kernels import _jit
+from .hidden_kernels import _grown, _jit
 
 
 @_jit
@@ -62,4 +62,66 @@ def settle(points, low, high, normals, own_low, own_high, usable, first, second,
             continue
         kept_a[kept], kept_b[kept] = a, b
         kept += 1
+    return kept_a[:kept].copy(), kept_b[:kept].copy()
+
+
+@_jit
+def cell_sizes(first, last, columns, cells):
+    """How many boxes list themselves in each cell (``np.bincount`` of ``pairs._cell_pairs``'
+    keys): boxes from cell ``first`` to ``last``, keys ``y * columns + x`` from the lowest cell."""
+    x0, y0 = first[:, 0].min(), first[:, 1].min()
+    sizes = np.zeros(cells, np.int64)
+    for f in range(len(first)):
+        for y in range(first[f, 1], last[f, 1] + 1):
+            row = (y - y0) * columns - x0
+            for x in range(first[f, 0], last[f, 0] + 1):
+                sizes[row + x] += 1
+    return sizes
+
+
+@_jit
+def cell_settle(first, last, columns, sizes, points, low, high, normals, own_low, own_high, usable, slack):
+    """:func:`settle` on the candidates of ``pairs._cell_pairs`` (the pairs of boxes
+    sharing a cell, each in the first cell both boxes meet), made here cell by
+    cell instead of as arrays: ``(a, b)``, the boxes in each cell in index order."""
+    cells = len(sizes)
+    x0, y0 = first[:, 0].min(), first[:, 1].min()
+    starts = np.empty(cells, np.int64)
+    total = 0
+    for c in range(cells):
+        starts[c] = total
+        total += sizes[c]
+    fill = starts.copy()
+    members = np.empty(total, np.int64)
+    for f in range(len(first)):
+        for y in range(first[f, 1], last[f, 1] + 1):
+            row = (y - y0) * columns - x0
+            for x in range(first[f, 0], last[f, 0] + 1):
+                members[fill[row + x]] = f
+                fill[row + x] += 1
+    kept_a = np.empty(1024, np.int64)
+    kept_b = np.empty(1024, np.int64)
+    kept = 0
+    for c in range(cells):
+        begin, end = starts[c], starts[c] + sizes[c]
+        if end - begin < 2:
+            continue
+        cx, cy = c % columns + x0, c // columns + y0
+        for i in range(begin, end):
+            a = members[i]
+            for j in range(i + 1, end):
+                b = members[j]
+                if max(first[a, 0], first[b, 0]) != cx or max(first[a, 1], first[b, 1]) != cy:
+                    continue            # a pair meets in several cells: kept in the first they share
+                if not (low[a, 0] < high[b, 0] - slack and low[b, 0] < high[a, 0] - slack
+                        and low[a, 1] < high[b, 1] - slack and low[b, 1] < high[a, 1] - slack):
+                    continue
+                if _apart(normals, own_low, own_high, usable, points, a, b, slack):
+                    continue
+                if _apart(normals, own_low, own_high, usable, points, b, a, slack):
+                    continue
+                if kept == len(kept_a):
+                    kept_a, kept_b = _grown(kept_a, kept + 1), _grown(kept_b, kept + 1)
+                kept_a[kept], kept_b[kept] = a, b
+                kept += 1
     return kept_a[:kept].copy(), kept_b[:kept].copy()

@@ -23,15 +23,17 @@ overlap_pairs = pairs.overlap_pairs         # (the tests below record the render
 
 @pytest.fixture
 def settled(monkeypatch):
-    """Counts the candidates the compiled test settled (so that a test knows it ran)."""
+    """Counts the calls of the compiled tests, by name (so that a test knows which ran):
+    ``settle`` (candidates made by numpy) and ``cell_settle`` (made in the grid's cells)."""
     counted = []
-    compiled = pairs_kernels.settle
+    for name in ("settle", "cell_settle"):
+        compiled = getattr(pairs_kernels, name)
 
-    def counting(*args):
-        counted.append(len(args[7]))
-        return compiled(*args)
+        def counting(*args, _compiled=compiled, _name=name):
+            counted.append(_name)
+            return _compiled(*args)
 
-    monkeypatch.setattr(pairs_kernels, "settle", counting)
+        monkeypatch.setattr(pairs_kernels, name, counting)
     return counted
 
 
@@ -98,7 +100,7 @@ def test_random_polygons_give_the_same_pairs(monkeypatch, settled, seed, integer
         reference, compiled = both(monkeypatch, screen, slack)
         assert len(reference[0][0]) > 200                             # a hard case: many overlaps
         same(reference, compiled)
-    assert settled, "the compiled test did not run"
+    assert "cell_settle" in settled, "the compiled test did not run"
 
 
 @pytest.mark.parametrize("shift", [0.0, 0.5, 0.5 - 1e-12, 0.5 + 1e-12, 1.0, 0.25, 1e-9])
@@ -106,15 +108,26 @@ def test_overlaps_about_the_slack_give_the_same_pairs(monkeypatch, settled, shif
     screen = _tiles(shift)
     for slack in (0.5, 0.25, 0.0, 1e-9):
         same(*both(monkeypatch, screen, slack))
-    assert settled
+    assert "cell_settle" in settled
 
 
 def test_a_few_large_among_many_small_give_the_same_pairs(monkeypatch, settled):
     """Boxes too different in size for the grid: the sweep's candidates."""
     screen = _polygons(7, count=300)
     screen[:40] *= [[60.0, 0.02]]                                   # long thin strips across everything
+    screen[:40, :, 0] *= 2000.0
+    same(*both(monkeypatch, screen, 0.5, limit=10 ** 6))            # (the grid's records over the budget)
+    assert settled == ["settle"]
+
+
+def test_a_sparse_grid_gives_the_same_pairs(monkeypatch, settled):
+    """Small facets far apart: more cells than a table of them is worth, the
+    candidates made by numpy's grid code."""
+    screen = _polygons(5, count=300, spread=40.0)
+    screen[::3] += np.random.default_rng(5).uniform(0, 3e4, (100, 1, 2))
+    screen[1::3] += [[2e4, 0]]
     same(*both(monkeypatch, screen, 0.5))
-    assert settled
+    assert settled == ["settle"]
 
 
 @pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")
@@ -123,6 +136,7 @@ def test_non_finite_corners_give_the_same_pairs(monkeypatch, settled):
     screen[5, 2] = np.nan
     screen[9, 1, 0] = np.inf
     same(*both(monkeypatch, screen, 0.5))
+    assert settled == ["settle"]                                    # (no grid of non-finite boxes: the sweep)
 
 
 @pytest.mark.parametrize("limit", [1, 400, 2_000, 6_000, 23_000, 30_000, 10 ** 9])
