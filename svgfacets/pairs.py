@@ -152,7 +152,7 @@ def _compiled_cells(compiled, points, low, high, slack, cell, tally: Tally):
     records = int((across[:, 0] * across[:, 1]).sum())
     columns = int(last[:, 0].max() - first[:, 0].min()) + 1
     cells = (int(last[:, 1].max() - first[:, 1].min()) + 1) * columns
-    if records > tally.limit or cells > 16 * records + 1_000_000:
+    if records > tally.limit or cells > 4 * records + 1_000_000:     # (two int64 a cell, one a record)
         return None
     sizes = compiled.cell_sizes(first, last, columns, cells)
     total = int((sizes * (sizes - 1) // 2).sum())

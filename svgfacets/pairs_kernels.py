@@ -86,24 +86,23 @@ def cell_settle(first, last, columns, sizes, points, low, high, normals, own_low
     cell instead of as arrays: ``(a, b)``, the boxes in each cell in index order."""
     cells = len(sizes)
     x0, y0 = first[:, 0].min(), first[:, 1].min()
-    starts = np.empty(cells, np.int64)
+    ends = np.empty(cells, np.int64)          # (each cell's start while it is filled, then its end)
     total = 0
     for c in range(cells):
-        starts[c] = total
+        ends[c] = total
         total += sizes[c]
-    fill = starts.copy()
     members = np.empty(total, np.int64)
     for f in range(len(first)):
         for y in range(first[f, 1], last[f, 1] + 1):
             row = (y - y0) * columns - x0
             for x in range(first[f, 0], last[f, 0] + 1):
-                members[fill[row + x]] = f
-                fill[row + x] += 1
+                members[ends[row + x]] = f
+                ends[row + x] += 1
     kept_a = np.empty(1024, np.int64)
     kept_b = np.empty(1024, np.int64)
     kept = 0
     for c in range(cells):
-        begin, end = starts[c], starts[c] + sizes[c]
+        begin, end = ends[c] - sizes[c], ends[c]
         if end - begin < 2:
             continue
         cx, cy = c % columns + x0, c // columns + y0
