@@ -30,7 +30,7 @@ def kernels(size, name="hidden_kernels"):
     :mod:`svgfacets.hidden`, ``size`` its occluding pairs), ``visibility_kernels`` (the pair
     constraints of :mod:`svgfacets.visibility`) or ``pairs_kernels`` (the
     separating-axis test of :func:`svgfacets.pairs.overlap_pairs`, ``size``
-    its candidate pairs).
+    its candidates over :data:`svgfacets.pairs.CANDIDATES_PER_PAIR`).
 
     ``SVGFACETS_KERNELS`` chooses: ``numpy``, ``numba`` (an error if numba is
     missing), or ``auto`` (the default): numba when it is installed and

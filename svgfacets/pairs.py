@@ -49,6 +49,14 @@ def pair_budget(scene_value: int | None = None) -> int:
     return PAIR_BUDGET if value is None else value
 
 
+#: Candidates (and cell records) that count as one pair of the subtraction
+#: when :func:`svgfacets.compiled.kernels` decides whether pair finding runs
+#: compiled: what the kernel saves on one (about 0.28 us on the 69k scan:
+#: 0.57 s to 0.09 s for 1.7M) is about a fiftieth of what the subtraction's
+#: saves on one of its pairs (13.7 us), so the same thresholds stand for the
+#: same saving.
+CANDIDATES_PER_PAIR = 50
+
 #: Candidate pairs made at a time in a grid of cells.
 CELL_CHUNK = 4_000_000
 #: Candidate pairs tested at a time (the separating-axis test needs about
@@ -89,7 +97,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
     choice = _cell_choice(low, high, slack, tally)
     candidates = None
     if choice is not None:
-        compiled = kernels(choice[1], "pairs_kernels")
+        compiled = kernels(choice[1] // CANDIDATES_PER_PAIR, "pairs_kernels")
         if compiled is not None:                # candidates made and settled cell by cell (pairs_kernels.py)
             found = _compiled_cells(compiled, points, low, high, slack, choice[0], tally)
             if found is not None:
@@ -100,7 +108,7 @@ def overlap_pairs(screen: np.ndarray, slack: float = 0.5, tally: Tally | None = 
     if candidates is None:
         return None
     axes = _axes(points)
-    compiled = kernels(len(candidates[0]), "pairs_kernels")
+    compiled = kernels(len(candidates[0]) // CANDIDATES_PER_PAIR, "pairs_kernels")
     if compiled is not None:                    # the same pairs, one candidate at a time (pairs_kernels.py)
         return _in_order(*compiled.settle(*_contiguous(points, low, high, axes), candidates[0].astype(np.int64),
                                           candidates[1].astype(np.int64), float(slack)))
