@@ -21,7 +21,7 @@ import numpy as np
 
 from . import colors
 from .expression import as_function, evaluate_finite
-from .validate import (LENGTH, MAX_COORDINATE, Bounds, Meaning, SceneError, Vec2, Vec3, boolean, checked,
+from .validate import (LENGTH, MAX_COORDINATE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean, checked,
                        choice, no_masks, number, text, vector)
 
 #: What becomes of the parts of a line that a facet hides.
@@ -71,11 +71,11 @@ def _dash(value, key: str):
     return tuple(number(v, f"{key}[{i}]", low=0, low_open=True, high=10_000) for i, v in enumerate(value))
 
 
-def _ends(value, key: str, params: dict) -> tuple[float, float]:
-    """``[start, end]`` of a curve's ``t``: numbers, or formulas of the params such as ``"4*pi"``
-    (as a parametric surface's ``u`` and ``v`` take them)."""
+def formula_ends(value, key: str, params: dict) -> tuple[float, float]:
+    """``[start, end]``: numbers, or formulas of the params only such as ``"4*pi"`` (a curve's
+    ``t``; a parametric surface's ``u`` and ``v``), read by the formulas' whitelist."""
     if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
-        return vector(value, key, 2)                      # its message: a list of 2 numbers
+        raise SceneError(key, f"must be [start, end]: two numbers or formulas such as \"2*pi\", got {_show(value)}")
     ends = []
     for i, item in enumerate(value):
         where = f"{key}[{i}]"
@@ -161,7 +161,7 @@ class Line(Stroke):
         if params is None:
             raise SceneError("params", f"must be a table of name = number, got {self.params!r}")
         _set(self, "params", params)
-        start, end = _ends(self.t, "t", params)
+        start, end = formula_ends(self.t, "t", params)
         if not end != start:
             raise SceneError("t", f"must be [start, end] with end != start, got [{start}, {end}]")
         _set(self, "t", (start, end))

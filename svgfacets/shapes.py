@@ -21,7 +21,7 @@ import numpy as np
 from . import colormaps, colors, datafile, grids, heightfield, meshfile, meshtools, teapot_data, values as value_data
 from .colormaps import COLOR_BY, Colormap
 from .colors import Color, Ramp
-from .elements import AUTO, HIDDEN, LineColor, Px
+from .elements import AUTO, HIDDEN, LineColor, Px, formula_ends
 from .expression import as_function, evaluate_finite
 from .geometry import RELATIVE_TOLERANCE, place, rotation
 from .validate import (LENGTH, MAX_COORDINATE, Bounds, Meaning, SceneError, Vec2, Vec3, _show, boolean,
@@ -1254,17 +1254,10 @@ Span = tuple[float | Formula, float | Formula]
 
 def _span(value, key: str, params: dict) -> tuple[float, float]:
     """``[start, end]`` with end > start; each a number or a formula of the params only."""
-    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise SceneError(key, f"must be [start, end]: two numbers or formulas such as \"2*pi\", got {_show(value)}")
-    ends = []
-    for i, item in enumerate(value):
-        where = f"{key}[{i}]"
-        if isinstance(item, str):
-            item = float(evaluate_finite(as_function(item, (), params, where), where))
-        ends.append(number(item, where))
-    if not ends[1] > ends[0]:
-        raise SceneError(key, f"must be [start, end] with end > start, got [{ends[0]:g}, {ends[1]:g}]")
-    return tuple(ends)
+    start, end = formula_ends(value, key, params)
+    if not end > start:
+        raise SceneError(key, f"must be [start, end] with end > start, got [{start:g}, {end:g}]")
+    return start, end
 
 
 @dataclass(frozen=True)
