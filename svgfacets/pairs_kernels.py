@@ -43,6 +43,18 @@ def _apart(normals, own_low, own_high, usable, points, a, b, slack):
 
 
 @_jit
+def _overlap(points, low, high, normals, own_low, own_high, usable, a, b, slack):
+    """Whether facets ``a`` and ``b`` overlap by more than ``slack``: their boxes, then the
+    separating-axis test on the edge normals of each (``overlap_pairs``' test, pair by pair)."""
+    if not (low[a, 0] < high[b, 0] - slack and low[b, 0] < high[a, 0] - slack
+            and low[a, 1] < high[b, 1] - slack and low[b, 1] < high[a, 1] - slack):
+        return False
+    if _apart(normals, own_low, own_high, usable, points, a, b, slack):
+        return False
+    return not _apart(normals, own_low, own_high, usable, points, b, a, slack)
+
+
+@_jit
 def settle(points, low, high, normals, own_low, own_high, usable, first, second, slack):
     """The candidates ``(first[i], second[i])`` whose boxes overlap by more than
     ``slack`` and that no edge normal of either facet separates: ``(a, b)``, in
@@ -53,12 +65,7 @@ def settle(points, low, high, normals, own_low, own_high, usable, first, second,
     kept = 0
     for q in range(m):
         a, b = first[q], second[q]
-        if not (low[a, 0] < high[b, 0] - slack and low[b, 0] < high[a, 0] - slack
-                and low[a, 1] < high[b, 1] - slack and low[b, 1] < high[a, 1] - slack):
-            continue
-        if _apart(normals, own_low, own_high, usable, points, a, b, slack):
-            continue
-        if _apart(normals, own_low, own_high, usable, points, b, a, slack):
+        if not _overlap(points, low, high, normals, own_low, own_high, usable, a, b, slack):
             continue
         kept_a[kept], kept_b[kept] = a, b
         kept += 1
@@ -112,12 +119,7 @@ def cell_settle(first, last, columns, sizes, points, low, high, normals, own_low
                 b = members[j]
                 if max(first[a, 0], first[b, 0]) != cx or max(first[a, 1], first[b, 1]) != cy:
                     continue            # a pair meets in several cells: kept in the first they share
-                if not (low[a, 0] < high[b, 0] - slack and low[b, 0] < high[a, 0] - slack
-                        and low[a, 1] < high[b, 1] - slack and low[b, 1] < high[a, 1] - slack):
-                    continue
-                if _apart(normals, own_low, own_high, usable, points, a, b, slack):
-                    continue
-                if _apart(normals, own_low, own_high, usable, points, b, a, slack):
+                if not _overlap(points, low, high, normals, own_low, own_high, usable, a, b, slack):
                     continue
                 if kept == len(kept_a):
                     kept_a, kept_b = _grown(kept_a, kept + 1), _grown(kept_b, kept + 1)
