@@ -32,6 +32,20 @@ def _jit(function):
 
 
 @_jit
+def crossing(sx, sy, tx, ty, s_value, e_value):
+    """Where the edge from (sx, sy) to (tx, ty) crosses ``value = 0``: interpolated from the end
+    of lower value towards the higher one, as ``geometry._crossings`` does (so that two polygons
+    sharing an edge get bit-identical cuts)."""
+    if s_value <= e_value:
+        low_x, low_y, high_x, high_y, low_value = sx, sy, tx, ty, s_value
+    else:
+        low_x, low_y, high_x, high_y, low_value = tx, ty, sx, sy, e_value
+    span = np.abs(e_value - s_value)
+    f = -low_value / span if span > 0 else 0.0
+    return low_x + f * (high_x - low_x), low_y + f * (high_y - low_y)
+
+
+@_jit
 def _pairwise(terms, start, n):
     """``terms[start:start + n].sum()`` as numpy adds a contiguous row: 0.0 plus
     numpy's ``pairwise_sum`` (from -0.0 below 8 terms, in 8 running sums up to
@@ -287,13 +301,7 @@ def subtract_all(polygons, tested, first, number, front, speck, max_pieces):
                     for j in range(r_width):
                         s, t = row[min(j, last)], row[min((j + 1) % r_width, last)]
                         s_value, e_value = values[j], values[(j + 1) % r_width]
-                        if s_value <= e_value:
-                            low_x, low_y, high_x, high_y, low_value = s[0], s[1], t[0], t[1], s_value
-                        else:
-                            low_x, low_y, high_x, high_y, low_value = t[0], t[1], s[0], s[1], e_value
-                        span = np.abs(e_value - s_value)
-                        f = -low_value / span if span > 0 else 0.0
-                        cut_x, cut_y = low_x + f * (high_x - low_x), low_y + f * (high_y - low_y)
+                        cut_x, cut_y = crossing(s[0], s[1], t[0], t[1], s_value, e_value)
                         s_in, e_in = s_value >= 0, e_value >= 0
                         if s_in or s_in != e_in:
                             inner[n_in, 0], inner[n_in, 1] = (s[0], s[1]) if s_in else (cut_x, cut_y)

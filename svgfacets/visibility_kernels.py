@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hidden_kernels import _area2, _grown, _jit
+from .hidden_kernels import _area2, _grown, _jit, crossing
 
 
 @_jit
@@ -35,13 +35,7 @@ def _clip(points, count, nx, ny, offset, out):
             out[kept, 0], out[kept, 1] = s[0], s[1]
             kept += 1
         if s_in != e_in:
-            if s_value <= e_value:
-                low_x, low_y, high_x, high_y, low_value = s[0], s[1], t[0], t[1], s_value
-            else:
-                low_x, low_y, high_x, high_y, low_value = t[0], t[1], s[0], s[1], e_value
-            span = np.abs(e_value - s_value)
-            f = -low_value / span if span > 0 else 0.0
-            out[kept, 0], out[kept, 1] = low_x + f * (high_x - low_x), low_y + f * (high_y - low_y)
+            out[kept, 0], out[kept, 1] = crossing(s[0], s[1], t[0], t[1], s_value, e_value)
             kept += 1
     if kept == 0:
         out[0, 0], out[0, 1] = points[0, 0], points[0, 1]
