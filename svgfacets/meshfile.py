@@ -7,6 +7,7 @@ imported only when a file is read.
 
 from __future__ import annotations
 
+import io
 import re
 from pathlib import Path
 
@@ -49,7 +50,7 @@ def load_mesh(path, shown: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         raise SceneError("file", "does not exist", name)
     if not path.is_file():
         raise SceneError("file", "is not a file (only regular files are read)", name)
-    _check_sizes(path, suffix, name)
+    text = _check_sizes(path, suffix, name)
     if suffix == ".off":
         return _read_off(path, name)
     try:
@@ -58,7 +59,9 @@ def load_mesh(path, shown: str | None = None) -> tuple[np.ndarray, np.ndarray]:
         raise SceneError("file", f"reading {suffix} files needs trimesh: pip install 'svgfacets[mesh]'",
                          name) from None
     try:
-        loaded = trimesh.load(str(path), file_type=suffix[1:], force="mesh", process=False)
+        # an OBJ was read whole for its checks: parsed from those bytes, not read a second time
+        source = io.BytesIO(text) if text is not None else str(path)
+        loaded = trimesh.load(source, file_type=suffix[1:], force="mesh", process=False)
         vertices = np.asarray(getattr(loaded, "vertices", ()), dtype=np.float64).reshape(-1, 3)
         faces = np.asarray(getattr(loaded, "faces", ()), dtype=np.int64)
     except OSError as error:
@@ -86,8 +89,9 @@ _OBJ_ZERO = re.compile(rb"^[ \t]*f[ \t][^\n]*?(?<=[ \t])[-+]?0+(?=[/ \t\r\n]|$)"
 _PLY_ELEMENT = re.compile(rb"^element[ \t]+(vertex|face)[ \t]+(\d+)", re.MULTILINE)
 
 
-def _check_sizes(path: Path, suffix: str, name: str) -> None:
-    """Refuse a file by its size and the counts its header announces, before it is parsed."""
+def _check_sizes(path: Path, suffix: str, name: str) -> bytes | None:
+    """Refuse a file by its size and the counts its header announces, before it is parsed;
+    an OBJ's bytes (read whole for its index check), else ``None``."""
     budget = facet_budget()
     size = path.stat().st_size
     if size > BYTES_PER_FACET * budget:
@@ -120,6 +124,7 @@ def _check_sizes(path: Path, suffix: str, name: str) -> None:
         if announced.get(kind, 0) > limit:
             raise SceneError("file", f"its header announces {announced[kind]:,} {noun}, over the "
                                      f"{limit:,} allowed by the budget of {budget:,} facets {BUDGET_HINT}", name)
+    return head if suffix == ".obj" else None
 
 
 def _read_off(path: Path, name: str):

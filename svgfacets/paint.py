@@ -58,10 +58,7 @@ def encode(picture: Picture, suffix: str, scale: float = 1.0) -> bytes:
 def _draw(cairo, ctx, picture: Picture, vector: bool) -> None:
     s = picture.units
     left, top, right, bottom = picture.colorbar.room if picture.colorbar else (0, 0, 0, 0)
-    if picture.colorbar:
-        ctx.rectangle(-left * s, -top * s, (picture.width + left + right) * s, (picture.height + top + bottom) * s)
-    else:
-        ctx.rectangle(0, 0, picture.width * s, picture.height * s)
+    ctx.rectangle(-left * s, -top * s, (picture.width + left + right) * s, (picture.height + top + bottom) * s)
     _fill(ctx, picture.background)
     for slot, (layers, silhouette) in enumerate(picture.groups):
         if slot == picture.ground_slot:

@@ -23,6 +23,7 @@ alt text.
 from __future__ import annotations
 
 import hashlib
+import os
 import posixpath
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -55,7 +56,7 @@ class SvgfacetsDirective(SphinxDirective):
         source = Path(self.env.srcdir)
         try:
             # a contributed page may name any scene: it and its files are read from the source folder only
-            reads.confined(absolute, "scene", None, reads.allowed_roots(source / "conf.py"),
+            reads.confined(absolute, "scene", None, (Path(os.path.realpath(source)),),
                            place="the documentation's source folder")
             scene = load_scene(absolute, allow_read=[source])
             svg = render(scene)
