@@ -43,6 +43,7 @@ def encode(picture: Picture, suffix: str, scale: float = 1.0) -> bytes:
         factor = scale
     else:
         surface = cairo.PDFSurface(out, width * 0.75, height * 0.75)
+        surface.set_metadata(cairo.PDF_METADATA_CREATE_DATE, "")    # no date: the same scene, the same bytes
         factor = 0.75
     context = cairo.Context(surface)
     context.scale(factor / picture.units, factor / picture.units)

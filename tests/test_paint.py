@@ -75,6 +75,7 @@ def test_render_writes_the_painted_png_and_pdf(tmp_path):
     assert (tmp_path / "a.png").read_bytes() == paint.encode(pic, ".png")        # deterministic, the painter's
     pdf = (tmp_path / "a.pdf").read_bytes()
     assert pdf.startswith(b"%PDF-") and b"/Image" not in pdf                     # vectors, no raster inside
+    assert b"/CreationDate" not in pdf                          # no clock in it: the same scene, the same bytes
     assert text == XML_HEADER + svg.to_svg(pic)
 
 
